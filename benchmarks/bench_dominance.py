@@ -1,6 +1,6 @@
 """Dominance queries on random binary acyclic CP-nets of 10, 15 and 20 variables.
 
-For each size: 5 random nets (in-degree <= 3, :func:`cpnet_lab.cpnet.random_cpnet`)
+For each size: 5 random nets (in-degree <= 3, :func:`cpnet_lab.cpnet.network.random_cpnet`)
 and 20 queries per net, i.e. 100 queries, of two kinds:
 
 * ``random``: two uniformly random outcomes (mostly not comparable);
@@ -30,7 +30,7 @@ import networkx as nx
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import append_results, time_calls  # noqa: E402
 
-from cpnet_lab.cpnet import random_cpnet  # noqa: E402
+from cpnet_lab.cpnet.network import random_cpnet  # noqa: E402
 from cpnet_lab.rng import make_rng  # noqa: E402
 
 SIZES = (10, 15, 20)

@@ -3,7 +3,7 @@
 Goal: 4,000 full-pose waypoints (4 s of a 1 kHz replay) solved in <= 0.2 s in
 total with a maximum position error <= 1e-6 m.  Compared in the same run with
 the plain-NumPy damped-least-squares implementation
-(:func:`cpnet_lab.kinematics.solve_ik_numpy`) and, when it is importable,
+(:func:`cpnet_lab.arm.kinematics.solve_ik_numpy`) and, when it is importable,
 roboticstoolbox-python's ``ikine_LM`` (an optional, benchmark-only dependency;
 skipped with a printed reason otherwise).
 
@@ -12,7 +12,7 @@ The path: the gripper moves along a minimum-jerk planar arc of 0.8 m chord and
 down-forward), starting from a known configuration.
 
 roboticstoolbox comparison: the KR210 is built as an ``rtb.DHRobot`` of
-``RevoluteMDH`` links from :data:`cpnet_lab.kinematics.KR210` (modified D–H,
+``RevoluteMDH`` links from :data:`cpnet_lab.arm.kinematics.KR210` (modified D–H,
 joint offsets, limits, tool 0.303 m along z), its FK is checked against ours
 at a few configurations, and ``ikine_LM`` (C++ back end, warm-started at the
 previous waypoint's solution, as solve_ik is) is timed on the first
@@ -34,7 +34,7 @@ from __future__ import annotations
 import numpy as np
 
 from common import append_results, summary, time_calls  # benchmarks/common.py, beside this script
-from cpnet_lab.kinematics import KR210, build_model, forward_kinematics, solve_ik, solve_ik_numpy
+from cpnet_lab.arm.kinematics import KR210, build_model, forward_kinematics, solve_ik, solve_ik_numpy
 
 N_WAYPOINTS = 4000
 GOAL_SECONDS = 0.2

@@ -20,8 +20,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import append_results, summary, time_calls  # noqa: E402
 
-from cpnet_lab import dataset, learning  # noqa: E402
-from cpnet_lab.preferences import PreferenceDatabase  # noqa: E402
+from cpnet_lab.reproduction import dataset
+from cpnet_lab.learning import core as learning  # noqa: E402
+from cpnet_lab.learning.preferences import PreferenceDatabase  # noqa: E402
 from cpnet_lab.rng import make_rng  # noqa: E402
 
 

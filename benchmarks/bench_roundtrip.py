@@ -13,7 +13,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import append_results  # noqa: E402
 
-from cpnet_lab import encoding, simulate  # noqa: E402
+from cpnet_lab.recordings import encoding
+from cpnet_lab.recordings import simulate  # noqa: E402
 from cpnet_lab.errors import CpnetLabError  # noqa: E402
 
 

@@ -1,43 +1,66 @@
 """cpnet_lab: reproducing *Optimal human-like trajectory planning of CP-nets for robot*.
 
-The package follows the paper's pipeline, one module per stage, data flowing
-one way::
+The package is laid out as the paper's story, one subpackage per stage, data
+flowing one way (no stage imports a later one)::
 
-    kinematics -> recording -> filtering -> encoding -> preferences
-               -> cpnet -> learning -> planning
+    arm -> recordings -> cpnet -> learning -> reproduction -> planning -> validation
 
-with :mod:`cpnet_lab.paths`, :mod:`cpnet_lab.figures`, :mod:`cpnet_lab.rng`,
-:mod:`cpnet_lab.errata` and :mod:`cpnet_lab.errors` beside them.  Modules are
-imported on first use, so ``import cpnet_lab`` is cheap.
+over a small support layer: :mod:`~cpnet_lab.paths`, :mod:`~cpnet_lab.figures`,
+:mod:`~cpnet_lab.rng`, :mod:`~cpnet_lab.errors`, :mod:`~cpnet_lab.errata`,
+:mod:`~cpnet_lab.series` and :mod:`~cpnet_lab.notebook_conventions`.
+
+The front door lists the calls a researcher needs; each is imported on first
+use, so ``import cpnet_lab`` stays cheap.
+
+Examples
+--------
+>>> import cpnet_lab
+>>> cpnet_lab.STAGES[0], cpnet_lab.STAGES[-1]
+('arm', 'validation')
+>>> "learn_cpnet" in dir(cpnet_lab)
+True
 """
 
 from __future__ import annotations
 
 import importlib
 
-from .errors import CpnetLabError
+from cpnet_lab.errors import CpnetLabError
 
 __version__ = "0.1.0"
 
-# Public names re-exported lazily: name -> module that defines it.
-_LAZY = {
-    "CPNet": "cpnet",
-    "PreferenceDatabase": "preferences",
+#: The stages of the story, in the order data flow through them.
+STAGES = ("arm", "recordings", "cpnet", "learning", "reproduction", "planning", "validation")
+
+# The front door: name -> subpackage that defines it.
+_FRONT_DOOR = {
+    "load_trajectory": "recordings",
+    "encode": "recordings",
+    "PreferenceDatabase": "learning",
     "learn_cpnet": "learning",
-    "reproduce_paper": "pipeline",
-    "HUMAN_ARM": "kinematics",
-    "KR210": "kinematics",
-    "forward_kinematics": "kinematics",
-    "solve_ik": "kinematics",
+    "CPNet": "cpnet",
+    "reproduce_paper": "reproduction",
+    "decode_outcome": "planning",
+    "replay": "planning",
+    "HUMAN_ARM": "arm",
+    "KR210": "arm",
+    "forward_kinematics": "arm",
+    "solve_ik": "arm",
     "random_cpnet": "cpnet",
-    "learn_consistent_cpnet": "validation_learners",
+    "learn_consistent_cpnet": "validation",
 }
 
-__all__ = ["CpnetLabError", "__version__", *_LAZY]
+__all__ = ["STAGES", "CpnetLabError", "__version__", *_FRONT_DOOR]
 
 
 def __getattr__(name: str):
-    if name in _LAZY:
-        module = importlib.import_module(f".{_LAZY[name]}", __name__)
-        return getattr(module, name)
+    if name in _FRONT_DOOR:
+        module = importlib.import_module(f"cpnet_lab.{_FRONT_DOOR[name]}")
+        value = getattr(module, name)
+        globals()[name] = value
+        return value
     raise AttributeError(f"module 'cpnet_lab' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(__all__) | set(STAGES) | {"errata", "figures", "paths", "rng", "errors"})

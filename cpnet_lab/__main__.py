@@ -8,12 +8,12 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .errors import CpnetLabError
+from cpnet_lab.errors import CpnetLabError
 
 
 def main(argv=None) -> int:
     """Command-line entry point: ``python -m cpnet_lab reproduce [--alpha1 A] [--alpha2 B]``; returns the exit status."""
-    from . import dataset
+    from cpnet_lab.reproduction import dataset
 
     parser = argparse.ArgumentParser(prog="python -m cpnet_lab",
                                      description="cpnet_lab: reproduce the paper's results")
@@ -24,7 +24,7 @@ def main(argv=None) -> int:
     rep.add_argument("--source", choices=("auto", "raw", "dataset"), default="auto")
     rep.add_argument("--all-rows", action="store_true", help="also print the unprinted CPT rows")
     args = parser.parse_args(argv)
-    from .pipeline import reproduce_paper
+    from cpnet_lab.reproduction.pipeline import reproduce_paper
 
     try:
         result = reproduce_paper(alpha1=args.alpha1, alpha2=args.alpha2, source=args.source)

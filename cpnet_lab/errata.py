@@ -10,30 +10,12 @@ its own section and the overview notebook the whole table.
 from __future__ import annotations
 
 import importlib
-import importlib.util
+import pkgutil
 from dataclasses import dataclass, asdict
 
-from .errors import InputError
+from cpnet_lab.errors import InputError
 
-__all__ = ["Erratum", "PIPELINE_MODULES", "all_errata", "table"]
-
-#: Modules searched for ``ERRATA``, in the order data flows through them.
-PIPELINE_MODULES = (
-    "kinematics",
-    "recording",
-    "filtering",
-    "resampling",
-    "preprocessing",
-    "encoding",
-    "simulate",
-    "preferences",
-    "cpnet",
-    "learning",
-    "dataset",
-    "pipeline",
-    "planning",
-    "validation",
-)
+__all__ = ["Erratum", "all_errata", "pipeline_modules", "table"]
 
 _KINDS = ("erratum", "interpretation", "reconstruction")
 
@@ -72,14 +54,34 @@ class Erratum:
             raise InputError(f"Erratum {self.key!r}: kind must be one of {_KINDS}, got {self.kind!r}")
 
 
+def pipeline_modules() -> tuple[str, ...]:
+    """Every module of the pipeline's stages, in the order data flow through them.
+
+    Stages come in the order of :data:`cpnet_lab.STAGES`; the modules of one
+    stage in name order.  Names are relative to ``cpnet_lab``.
+
+    Examples
+    --------
+    >>> from cpnet_lab import errata
+    >>> errata.pipeline_modules()[0].split(".")[0]
+    'arm'
+    """
+    from cpnet_lab import STAGES
+
+    names = []
+    for stage in STAGES:
+        package = importlib.import_module(f"cpnet_lab.{stage}")
+        names.extend(f"{stage}.{info.name}" for info in sorted(pkgutil.iter_modules(package.__path__),
+                                                                key=lambda info: info.name)
+                     if not info.name.startswith("_"))
+    return tuple(names)
+
+
 def _collect():
-    """Yield ``(module_name, Erratum)`` for every existing pipeline module, checking key uniqueness."""
+    """Yield ``(module_name, Erratum)`` for every pipeline module, checking key uniqueness."""
     seen: dict[str, str] = {}
-    for name in PIPELINE_MODULES:
-        full = f"{__package__}.{name}"
-        if importlib.util.find_spec(full) is None:
-            continue
-        for entry in getattr(importlib.import_module(full), "ERRATA", ()):
+    for name in pipeline_modules():
+        for entry in getattr(importlib.import_module(f"cpnet_lab.{name}"), "ERRATA", ()):
             if entry.key in seen:
                 raise InputError(f"erratum key {entry.key!r} declared in both {seen[entry.key]} and {name}")
             seen[entry.key] = name
@@ -97,19 +99,35 @@ def all_errata() -> list[Erratum]:
     return [entry for _, entry in _collect()]
 
 
-def table(module: str | None = None):
+def table(where: str | None = None):
     """Return the errata as a pandas DataFrame indexed by key.
 
     Parameters
     ----------
-    module : str, optional
-        Only the entries of this pipeline module (e.g. ``"kinematics"``).
+    where : str, optional
+        Only the entries of one stage (``"learning"``) or of one module of a
+        stage (``"recordings.filtering"``); every entry by default.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``module, where, kind, paper, ours, why``, indexed by ``key``.
+
+    Examples
+    --------
+    >>> from cpnet_lab import errata
+    >>> sorted(set(errata.table("arm")["kind"])) <= ["erratum", "interpretation", "reconstruction"]
+    True
     """
     import pandas as pd
 
-    if module is not None and module not in PIPELINE_MODULES:
-        raise InputError(f"unknown pipeline module {module!r}; choose from {PIPELINE_MODULES}")
+    from cpnet_lab import STAGES
+
+    modules = pipeline_modules()
+    if where is not None and where not in STAGES and where not in modules:
+        raise InputError(f"unknown stage or module {where!r}; choose a stage from {STAGES} "
+                         f"or a module from {modules}")
     rows = [{"module": name, **asdict(entry)} for name, entry in _collect()
-            if module is None or name == module]
+            if where is None or name == where or name.startswith(f"{where}.")]
     frame = pd.DataFrame(rows, columns=["module", "key", "where", "kind", "paper", "ours", "why"])
     return frame.set_index("key")

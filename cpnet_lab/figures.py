@@ -15,8 +15,8 @@ from typing import Iterable
 
 import matplotlib
 
-from . import paths
-from .errors import InputError
+from cpnet_lab import paths
+from cpnet_lab.errors import InputError
 
 __all__ = ["save", "save_table", "save_animation", "style", "DPI", "FORMATS"]
 

@@ -26,7 +26,7 @@ import re
 import sys
 from pathlib import Path
 
-from .errors import NotebookError
+from cpnet_lab.errors import NotebookError
 
 __all__ = ["check_notebook", "main"]
 

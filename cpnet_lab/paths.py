@@ -20,7 +20,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from .errors import CpnetLabError
+from cpnet_lab.errors import CpnetLabError
 
 __all__ = [
     "project_root",

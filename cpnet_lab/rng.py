@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import InputError
+from cpnet_lab.errors import InputError
 
 __all__ = ["DEFAULT_SEED", "make_rng", "spawn"]
 

@@ -11,8 +11,8 @@ import json
 import re
 from pathlib import Path
 
-from . import paths
-from .errors import NotebookError
+from cpnet_lab import paths
+from cpnet_lab.errors import NotebookError
 
 __all__ = ["PAPER_FIGURES", "RECORDING_FORMATS", "notebook_index", "figure_gallery", "gallery_table",
            "recording_formats"]
@@ -31,7 +31,7 @@ PAPER_FIGURES = {
 }
 
 #: The recording formats the series reads: (format key of ``recording.read_recording``, reader
-#: function in :mod:`cpnet_lab.recording`, what the file holds).
+#: function in :mod:`cpnet_lab.recordings.readers`, what the file holds).
 RECORDING_FORMATS = (
     ("azure_json", "read_azure_json",
      "Azure Kinect Body Tracking JSON from Microsoft's offline_processor sample: frames[].timestamp_usec, "
@@ -158,7 +158,7 @@ def recording_formats():
     -------
     pandas.DataFrame
         Columns ``format`` (the ``format=`` key of
-        :func:`cpnet_lab.recording.read_recording`), ``reader``, ``holds`` and
+        :func:`cpnet_lab.recordings.readers.read_recording`), ``reader``, ``holds`` and
         ``options`` (the reader's keyword arguments and their defaults, read
         from the function itself).
     """
@@ -166,7 +166,7 @@ def recording_formats():
 
     import pandas as pd
 
-    from . import recording
+    from cpnet_lab.recordings import readers as recording
 
     rows = []
     for key, name, holds in RECORDING_FORMATS:

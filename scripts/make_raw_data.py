@@ -3,7 +3,7 @@
     .venv/bin/python scripts/make_raw_data.py            # (re)write data/raw/
     .venv/bin/python scripts/make_raw_data.py --check    # regenerate in memory, compare with MANIFEST
 
-Every recording is SYNTHETIC: cpnet_lab.simulate.simulate_reach draws a minimum-jerk reach of a
+Every recording is SYNTHETIC: cpnet_lab.recordings.simulate.simulate_reach draws a minimum-jerk reach of a
 virtual 175 cm subject, seen by a virtual Kinect, whose §2.3 encoding is the requested pattern
 (verified inside the generator).  To add recordings (e.g. the 10-trajectory set of the learning
 issue), append (name, pattern) pairs to a new entry of RECORDING_SETS with its own seed and rerun:
@@ -16,7 +16,9 @@ import argparse
 import sys
 from pathlib import Path
 
-from cpnet_lab import dataset, paths, simulate
+from cpnet_lab.reproduction import dataset
+from cpnet_lab import paths
+from cpnet_lab.recordings import simulate
 
 #: Named sets of recordings: set name → (base seed, [(file stem, 9-bit pattern), ...]).
 #: Recording k of a set uses seed base + k.
@@ -24,7 +26,7 @@ RECORDING_SETS = {
     # Fig. 4 / Table 1: T1 = 000000111, T2 = 111110000, T3 = 111111111; the subject ranks T1 > T3 > T2.
     "fig4": (2019, [("fig4_T1", "000000111"), ("fig4_T2", "111110000"), ("fig4_T3", "111111111")]),
     # §4: the 10 scored trajectories (45 comparisons) behind Fig. 6 and Table 2, reconstructed by the
-    # committed search of cpnet_lab.dataset (the paper never published them); best first.
+    # committed search of cpnet_lab.reproduction.dataset (the paper never published them); best first.
     dataset.RAW_SET: (2020, [(file.removesuffix(".json"), pattern)
                              for file, _, pattern, _ in dataset.raw_recordings()]),
 }
@@ -34,12 +36,12 @@ MANIFEST = "MANIFEST.sha256"
 README = """# data/raw — SYNTHETIC recordings
 
 **These recordings are synthetic.** The paper's Kinect recordings were never published. Every file
-here was written by `scripts/make_raw_data.py` with `cpnet_lab.simulate.simulate_reach`, and nothing
+here was written by `scripts/make_raw_data.py` with `cpnet_lab.recordings.simulate.simulate_reach`, and nothing
 else writes to this directory.
 
-How they are made (details in the `cpnet_lab.simulate` docstring and `cpnet_lab.errata`):
+How they are made (details in the `cpnet_lab.recordings.simulate` docstring and `cpnet_lab.errata`):
 
-- subject: one right-handed male, 175 cm, right arm of `cpnet_lab.kinematics.HUMAN_ARM`, shoulder
+- subject: one right-handed male, 175 cm, right arm of `cpnet_lab.arm.kinematics.HUMAN_ARM`, shoulder
   still; rest with the arm hanging (D0) for about 0.9 s, about 3.9 s of motion (3.2 s of it above
   the speed threshold that segments the reach, in the noise-free plan), rest at the target;
 - motion: minimum-jerk path (Flash & Hogan 1985) through via points at the nine passing instants,
@@ -52,7 +54,7 @@ How they are made (details in the `cpnet_lab.simulate` docstring and `cpnet_lab.
   (`frames[].timestamp_usec`, `bodies[].joint_positions` in millimetres, depth-camera axes
   X right / Y down / Z forward, `joint_names`); joint orientations are not simulated and omitted;
   each file also carries a `synthetic` block with its generator, pattern and seed;
-- guarantee: each file, read with `cpnet_lab.preprocessing.load_trajectory` and its defaults,
+- guarantee: each file, read with `cpnet_lab.recordings.preprocessing.load_trajectory` and its defaults,
   encodes (Fig. 5) to its pattern (noise is redrawn until it does). That is all that is guaranteed
   after noise. The noise-free plan is detected exactly 3.2 s long with every passing point aimed at
   ≥ 1.75 cm from its reference; in these files noise moves both: the detected reach lasts
@@ -65,7 +67,7 @@ How they are made (details in the `cpnet_lab.simulate` docstring and `cpnet_lab.
 
 `{scores}` holds the subject's comfort scores of the `{raw_set}_*` recordings (higher is more
 comfortable; equal scores give no comparison). Those ten trajectories and their scores are a
-*reconstruction*: the committed, seeded search of `cpnet_lab.dataset` found them as ten distinct
+*reconstruction*: the committed, seeded search of `cpnet_lab.reproduction.dataset` found them as ten distinct
 outcomes containing Table 1's, ordered T1 ≻ T3 ≻ T2 as in Fig. 4, on which the paper's Alg. 2 and
 Alg. 3, read literally, give exactly Fig. 6, Table 2 and the optimum.
 

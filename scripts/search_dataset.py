@@ -1,4 +1,4 @@
-"""Rerun the seeded search that reconstructed the 10-trajectory data set (cpnet_lab.dataset).
+"""Rerun the seeded search that reconstructed the 10-trajectory data set (cpnet_lab.reproduction.dataset).
 
     .venv/bin/python scripts/search_dataset.py                 # the committed seed and length
     .venv/bin/python scripts/search_dataset.py --seed 8 --iterations 8000 --refine-iterations 0
@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import argparse
 
-from cpnet_lab import dataset
+from cpnet_lab.reproduction import dataset
 
 
 def main() -> None:

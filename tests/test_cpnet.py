@@ -1,4 +1,4 @@
-"""cpnet_lab.cpnet: construction, reasoning and presentation on textbook nets."""
+"""cpnet_lab.cpnet.network: construction, reasoning and presentation on textbook nets."""
 
 import itertools
 import json
@@ -14,7 +14,7 @@ import pytest
 
 import cpnet_lab
 from cpnet_lab import errata
-from cpnet_lab.cpnet import CPNet, random_cpnet
+from cpnet_lab.cpnet.network import CPNet, random_cpnet
 from cpnet_lab.rng import make_rng
 from cpnet_lab.errors import CPNetError, CyclicCPNetError, DataFileError
 
@@ -374,7 +374,7 @@ def _segment_hits_box(p0, p1, box, steps=200):
 
 def test_draw_keeps_cpt_boxes_off_the_arrows(table2):
     """Fig. 6: no CPT box (P6's five rows above all) sits on an arrow."""
-    from cpnet_lab.cpnet_draw import _layout
+    from cpnet_lab.cpnet.draw import _layout
 
     ax = table2.draw(max_rows=8)
     fig = ax.figure

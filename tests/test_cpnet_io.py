@@ -1,11 +1,11 @@
-"""cpnet_lab.cpnet_io: JSON and CRISNER XML files, good and bad."""
+"""cpnet_lab.cpnet.io: JSON and CRISNER XML files, good and bad."""
 
 import json
 from pathlib import Path
 
 import pytest
 
-from cpnet_lab.cpnet import CPNet, random_cpnet
+from cpnet_lab.cpnet.network import CPNet, random_cpnet
 from cpnet_lab.errors import CPNetError, DataFileError
 
 DATA = Path(__file__).resolve().parent / "data" / "cpnet"

@@ -1,4 +1,4 @@
-"""Property tests of cpnet_lab.cpnet on random acyclic nets, against a brute-force oracle.
+"""Property tests of cpnet_lab.cpnet.network on random acyclic nets, against a brute-force oracle.
 
 The oracle builds the graph of improving flips over all outcomes from the
 public ``preference`` API only and takes its transitive closure; dominance is
@@ -14,7 +14,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from cpnet_lab.cpnet import CPNet, random_cpnet
+from cpnet_lab.cpnet.network import CPNet, random_cpnet
 
 SETTINGS = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from cpnet_lab import dataset as D
-from cpnet_lab import learning as L
+from cpnet_lab.reproduction import dataset as D
+from cpnet_lab.learning import core as L
 from cpnet_lab.errors import InputError
 
 
@@ -55,7 +55,7 @@ def test_outside_the_window_the_structure_changes():
 def test_window_agrees_with_the_learner_on_a_grid():
     """The window is exact up to cycle-dropped extras: inside -> Fig. 6; Fig. 6 outside
     only where an extra dependency was dropped for a cycle."""
-    from cpnet_lab.learning import learn
+    from cpnet_lab.learning.core import learn
     counts = L.EvidenceCounts(D.database())
     segments = D.reproduction_window()
     for alpha1 in np.linspace(0, 1, 21):

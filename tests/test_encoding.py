@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from cpnet_lab import encoding
+from cpnet_lab.recordings import encoding
 from cpnet_lab.errors import EncodingError
 
 TARGET = np.array([0.3, 0.05, 0.4])

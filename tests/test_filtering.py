@@ -5,7 +5,8 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from hypothesis.extra.numpy import arrays
 
-from cpnet_lab import filtering, resampling
+from cpnet_lab.recordings import filtering
+from cpnet_lab.recordings import resampling
 from cpnet_lab.errors import InputError
 from cpnet_lab.rng import make_rng
 

@@ -1,11 +1,11 @@
-"""Tests of the inverse kinematics of cpnet_lab.kinematics (solve_ik, solve_ik_numpy, Jacobians)."""
+"""Tests of the inverse kinematics of cpnet_lab.arm.kinematics (solve_ik, solve_ik_numpy, Jacobians)."""
 
 import numpy as np
 import pinocchio as pin
 import pytest
 
 from cpnet_lab.errors import CpnetLabError, JointLimitError, KinematicsError
-from cpnet_lab.kinematics import (HUMAN_ARM, KR210, IKResult, build_model, forward_kinematics,
+from cpnet_lab.arm.kinematics import (HUMAN_ARM, KR210, IKResult, build_model, forward_kinematics,
                                   geometric_jacobian, manipulability, solve_ik, solve_ik_numpy)
 from cpnet_lab.rng import make_rng
 

@@ -8,7 +8,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-from cpnet_lab import errata, figures, paths, rng
+from cpnet_lab import errata
+from cpnet_lab import figures
+from cpnet_lab import paths
+from cpnet_lab import rng
 from cpnet_lab.errors import CpnetLabError, InputError
 
 
@@ -95,5 +98,5 @@ def test_errata_table_is_well_formed():
     assert set(frame["kind"]) <= {"erratum", "interpretation", "reconstruction"}
     with pytest.raises(ValueError):
         errata.Erratum("k", "w", "typo", "p", "o", "y")
-    with pytest.raises(ValueError, match="unknown pipeline module"):
+    with pytest.raises(ValueError, match="unknown stage or module"):
         errata.table("nonexistent")

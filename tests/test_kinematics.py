@@ -4,7 +4,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from cpnet_lab import kinematics as kin
+from cpnet_lab.arm import kinematics as kin
 from cpnet_lab.errors import CpnetLabError, JointLimitError, KinematicsError
 from cpnet_lab.rng import make_rng
 
@@ -209,7 +209,7 @@ def test_dh_joint_fields_are_stored_as_floats():
 
 
 def _label_screen_positions(ax):
-    from cpnet_lab.arm_drawing import _screen_basis
+    from cpnet_lab.arm.drawing import _screen_basis
 
     basis = _screen_basis(ax)
     return {t.get_text(): np.array(t.get_position_3d()) @ basis.T for t in ax.texts}
@@ -219,7 +219,7 @@ def test_arm_and_frame_labels_do_not_overlap_and_axes_are_explained():
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from cpnet_lab.arm_drawing import draw_arm, draw_dh_frames, new_3d_axes
+    from cpnet_lab.arm.drawing import draw_arm, draw_dh_frames, new_3d_axes
 
     q = np.radians([60.0, 20.0, 70.0, 30.0, 10.0, 0.0])
     fig = plt.figure()
@@ -228,7 +228,7 @@ def test_arm_and_frame_labels_do_not_overlap_and_axes_are_explained():
     spots = _label_screen_positions(ax)
     assert sorted(spots) == [f"q{i}" for i in range(1, 7)]
     joints = kin.forward_kinematics(kin.HUMAN_ARM, q).joint_positions
-    from cpnet_lab.arm_drawing import _screen_basis
+    from cpnet_lab.arm.drawing import _screen_basis
     flat_joints = joints @ _screen_basis(ax).T
     names = sorted(spots)
     gaps = [np.linalg.norm(spots[a] - spots[b]) for i, a in enumerate(names) for b in names[i + 1:]]
@@ -247,7 +247,7 @@ def test_drawing_input_errors_are_named():
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from cpnet_lab.arm_drawing import draw_arm, draw_workspace, new_3d_axes, set_equal_aspect
+    from cpnet_lab.arm.drawing import draw_arm, draw_workspace, new_3d_axes, set_equal_aspect
     from cpnet_lab.errors import InputError
 
     fig = plt.figure()

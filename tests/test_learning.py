@@ -5,9 +5,9 @@ import itertools
 import numpy as np
 import pytest
 
-from cpnet_lab import learning as L
+from cpnet_lab.learning import core as L
 from cpnet_lab.errors import LearningError
-from cpnet_lab.preferences import PreferenceDatabase
+from cpnet_lab.learning.preferences import PreferenceDatabase
 from cpnet_lab.rng import make_rng
 
 # A hand-worked database over A, B, C (see test_definitions_by_hand).
@@ -285,7 +285,7 @@ def test_phase_map_matches_the_per_point_oracle(overrides):
 
 
 def test_phase_map_on_the_reconstructed_data_set_and_empty_grids():
-    from cpnet_lab import dataset
+    from cpnet_lab.reproduction import dataset
     counts = L.EvidenceCounts(dataset.database())
     grid = np.linspace(0, 1, 41)
     codes, labels = L.alpha_phase_map(counts, grid, grid)

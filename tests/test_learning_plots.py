@@ -9,10 +9,11 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from cpnet_lab import dataset, learning
-from cpnet_lab import learning_plots as LP
+from cpnet_lab.reproduction import dataset
+from cpnet_lab.learning import core as learning
+from cpnet_lab.reproduction import plots as LP
 from cpnet_lab.errors import LearningError, PreferenceError
-from cpnet_lab.preferences import PreferenceDatabase
+from cpnet_lab.learning.preferences import PreferenceDatabase
 
 HAND = PreferenceDatabase.from_pairs(
     [("001", "101"), ("010", "111"), ("100", "000"), ("111", "100")], attributes=("A", "B", "C"))

@@ -7,9 +7,9 @@ import sys
 
 import pytest
 
-from cpnet_lab import dataset as D
+from cpnet_lab.reproduction import dataset as D
 from cpnet_lab.errors import DataFileError, InputError, LearningError
-from cpnet_lab.pipeline import reproduce_paper
+from cpnet_lab.reproduction.pipeline import reproduce_paper
 from cpnet_lab.__main__ import main
 
 

@@ -1,15 +1,15 @@
-"""Tests of cpnet_lab.planning and cpnet_lab.metrics: decoding, smoothing, metrics, baselines, replay."""
+"""Tests of cpnet_lab.planning.core and cpnet_lab.planning.metrics: decoding, smoothing, metrics, baselines, replay."""
 
 import numpy as np
 import pytest
 
 from cpnet_lab import paths
-from cpnet_lab.encoding import encode
+from cpnet_lab.recordings.encoding import encode
 from cpnet_lab.errors import CpnetLabError, PlanningError
-from cpnet_lab.kinematics import HUMAN_ARM, KR210, forward_kinematics
-from cpnet_lab.metrics import (ARM_FROM_KINECT, MINIMUM_JERK_DIMENSIONLESS_JERK, MINIMUM_JERK_PEAK_TO_MEAN,
+from cpnet_lab.arm.kinematics import HUMAN_ARM, KR210, forward_kinematics
+from cpnet_lab.planning.metrics import (ARM_FROM_KINECT, MINIMUM_JERK_DIMENSIONLESS_JERK, MINIMUM_JERK_PEAK_TO_MEAN,
                                metrics_table, minimum_jerk, path_metrics, smooth_path, to_arm_frame)
-from cpnet_lab.planning import (KR210_HOME, best_ranked_baseline, check_outcome, decode_outcome, find_outcome,
+from cpnet_lab.planning.core import (KR210_HOME, best_ranked_baseline, check_outcome, decode_outcome, find_outcome,
                                 hamming, joint_trajectory_frame, knn_baseline, map_to_robot, replay,
                                 save_joint_trajectory)
 from cpnet_lab.rng import make_rng
@@ -234,7 +234,7 @@ def test_figures_render_and_export(recordings, tmp_path, monkeypatch):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from cpnet_lab import figures
-    from cpnet_lab.planning import plot_fig7, plot_joint_trajectories, plot_metrics, replay_animation
+    from cpnet_lab.planning.core import plot_fig7, plot_joint_trajectories, plot_metrics, replay_animation
 
     monkeypatch.setenv("CPNET_LAB_FIGURES", str(tmp_path))
     trajectories, ranks = recordings
@@ -260,11 +260,12 @@ def test_figures_render_and_export(recordings, tmp_path, monkeypatch):
 
 # --- recorded_trajectories and plan_study -----------------------------------------------------------
 
-from cpnet_lab import dataset, simulate                                     # noqa: E402
+from cpnet_lab.reproduction import dataset
+from cpnet_lab.recordings import simulate                                     # noqa: E402
 from cpnet_lab.errors import DataFileError                                  # noqa: E402
-from cpnet_lab.planning import (SIMULATED_SEED, PlanStudy, RecordedSet, plan_study,  # noqa: E402
+from cpnet_lab.planning.core import (SIMULATED_SEED, PlanStudy, RecordedSet, plan_study,  # noqa: E402
                                 plot_tracking_error, recorded_trajectories)
-from cpnet_lab.preprocessing import load_trajectory                        # noqa: E402
+from cpnet_lab.recordings.preprocessing import load_trajectory                        # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -425,7 +426,7 @@ def _metrics_frame():
 
 
 def test_metric_ranks_use_distance_to_reference_and_skip_directionless():
-    from cpnet_lab.metrics import METRIC_CRITERIA, metric_ranks, rank_sentence
+    from cpnet_lab.planning.metrics import METRIC_CRITERIA, metric_ranks, rank_sentence
 
     table = _metrics_frame()
     ranks = metric_ranks(table, "optimum", ["T1", "T5", "T9", "T4"])
@@ -465,7 +466,7 @@ def test_metrics_plot_gives_each_highlight_its_own_colour_and_a_legend(recording
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.colors import to_hex
-    from cpnet_lab.planning import plot_metrics
+    from cpnet_lab.planning.core import plot_metrics
 
     fig = plot_metrics(_metrics_frame(), columns=("peak_to_mean_speed",), highlight=["optimum", "T1", "T4"])
     bars = {label.get_text(): to_hex(patch.get_facecolor())
@@ -480,7 +481,7 @@ def test_fig7_z_label_upright_and_ticks_thinned(recordings):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from cpnet_lab.planning import plot_fig7
+    from cpnet_lab.planning.core import plot_fig7
 
     trajectories, ranks = recordings
     decoded = decode_outcome("000001111", trajectories, ranks, rate=100.0)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from cpnet_lab.errors import CpnetLabError, PreferenceError
-from cpnet_lab.preferences import PASSING_POINTS, PreferenceDatabase, as_outcome, outcome_string
+from cpnet_lab.learning.preferences import PASSING_POINTS, PreferenceDatabase, as_outcome, outcome_string
 
 TABLE1 = [("000000111", "111111111"), ("000001111", "111110000"), ("111111111", "111100000")]
 

@@ -1,4 +1,4 @@
-"""The one-call §2.3 chain of cpnet_lab.preprocessing: shapes, options, intermediates, bad input."""
+"""The one-call §2.3 chain of cpnet_lab.recordings.preprocessing: shapes, options, intermediates, bad input."""
 
 import hashlib
 import json
@@ -8,7 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cpnet_lab import encoding, preprocessing, recording
+from cpnet_lab.recordings import encoding
+from cpnet_lab.recordings import preprocessing
+from cpnet_lab.recordings import readers as recording
 from cpnet_lab.errors import RecordingError
 
 DATA = Path(__file__).parent / "data" / "recordings"
@@ -138,7 +140,7 @@ def test_public_functions_of_the_recording_modules_document_parameters_and_retur
     """numpy-style docstrings: a Parameters section if it takes arguments, a Returns section if a function."""
     import inspect
 
-    from cpnet_lab import simulate
+    from cpnet_lab.recordings import simulate
 
     missing = []
     for module in (recording, preprocessing, simulate, encoding):

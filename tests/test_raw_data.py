@@ -5,7 +5,10 @@ import re
 
 import pytest
 
-from cpnet_lab import encoding, paths, preprocessing, simulate
+from cpnet_lab.recordings import encoding
+from cpnet_lab import paths
+from cpnet_lab.recordings import preprocessing
+from cpnet_lab.recordings import simulate
 
 RAW = paths.raw_dir()
 
@@ -63,10 +66,10 @@ def test_script_lists_patterns_it_can_extend():
 
 
 def test_reconstructed_set_matches_the_data_set_and_its_scores():
-    """The 10 learn10 recordings encode to cpnet_lab.dataset's outcomes; the scores file is its scores."""
+    """The 10 learn10 recordings encode to cpnet_lab.reproduction.dataset's outcomes; the scores file is its scores."""
     import csv
 
-    from cpnet_lab import dataset
+    from cpnet_lab.reproduction import dataset
 
     with (RAW / dataset.RAW_SCORES_FILE).open(newline="") as handle:
         rows = list(csv.DictReader(handle))

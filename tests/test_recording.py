@@ -9,7 +9,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from cpnet_lab import filtering, recording
+from cpnet_lab.recordings import filtering
+from cpnet_lab.recordings import readers as recording
 from cpnet_lab.rng import make_rng
 from cpnet_lab.errors import CpnetLabError, RecordingError
 

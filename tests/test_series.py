@@ -8,7 +8,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import pytest
 
-from cpnet_lab import figures, series
+from cpnet_lab import figures
+from cpnet_lab import series
 from cpnet_lab.errors import NotebookError
 
 

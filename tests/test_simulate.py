@@ -5,7 +5,11 @@ import json
 import numpy as np
 import pytest
 
-from cpnet_lab import encoding, kinematics, preprocessing, recording, simulate
+from cpnet_lab.recordings import encoding
+from cpnet_lab.arm import kinematics
+from cpnet_lab.recordings import preprocessing
+from cpnet_lab.recordings import readers as recording
+from cpnet_lab.recordings import simulate
 from cpnet_lab.errors import CpnetLabError, InputError
 from cpnet_lab.rng import make_rng
 

@@ -1,4 +1,4 @@
-"""cpnet_lab.validation against the CP-net core, the preference database and Alg. 2.
+"""cpnet_lab.validation.experiments against the CP-net core, the preference database and Alg. 2.
 
 These tests need the modules other stages provide; each is skipped with an
 explicit reason if its module is absent.
@@ -9,11 +9,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cpnet_lab import validation as v
+from cpnet_lab.validation import experiments as v
 from cpnet_lab.errors import InputError, LearningError
 from cpnet_lab.rng import make_rng
 
-cpnet = pytest.importorskip("cpnet_lab.cpnet", reason="needs the CP-net core (cpnet_lab.cpnet)")
+cpnet = pytest.importorskip("cpnet_lab.cpnet.network", reason="needs the CP-net core (cpnet_lab.cpnet.network)")
 
 
 def outcome_dict(net, row):
@@ -64,7 +64,7 @@ def test_consistency_learner_returns_a_cpnet_with_diagnostics():
 
 
 def test_preference_database_round_trip():
-    pytest.importorskip("cpnet_lab.preferences", reason="needs cpnet_lab.preferences")
+    pytest.importorskip("cpnet_lab.learning.preferences", reason="needs cpnet_lab.learning.preferences")
     comps = v.sample_ranking(v.planted_cpnet(9, 2, seed=0), 10, seed=0)
     db = v.to_preference_database(comps)
     assert len(db) == 45 and tuple(db.attributes) == comps.attributes
@@ -75,7 +75,7 @@ def test_preference_database_round_trip():
 
 
 def test_alg2_runs_through_the_same_interface():
-    pytest.importorskip("cpnet_lab.learning", reason="needs Alg. 2 (cpnet_lab.learning)")
+    pytest.importorskip("cpnet_lab.learning.core", reason="needs Alg. 2 (cpnet_lab.learning.core)")
     table = v.planted_cpnet(9, 2, seed=2)
     train = v.sample_comparisons(table, "ranking", 45, seed=0)
     learned = v.learn("alg2", train)
@@ -89,7 +89,7 @@ def test_alg2_runs_through_the_same_interface():
 
 
 def test_paper_data_reads_the_dataset_module_and_refuses_an_empty_one(monkeypatch):
-    dataset = pytest.importorskip("cpnet_lab.dataset", reason="needs cpnet_lab.dataset")
+    dataset = pytest.importorskip("cpnet_lab.reproduction.dataset", reason="needs cpnet_lab.reproduction.dataset")
     monkeypatch.setattr(dataset, "OUTCOMES", ())
     with pytest.raises(InputError, match="no reconstructed data set"):
         v.paper_data()

@@ -7,9 +7,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import pytest
 
-from cpnet_lab import dataset, learning, widgets
+from cpnet_lab.reproduction import dataset
+from cpnet_lab.learning import core as learning
+from cpnet_lab.reproduction import explorer as widgets
 from cpnet_lab.errors import LearningError
-from cpnet_lab.learning_plots import PHASE_CLASSES
+from cpnet_lab.reproduction.plots import PHASE_CLASSES
 
 
 @pytest.fixture(scope="module")

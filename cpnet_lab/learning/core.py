@@ -40,9 +40,9 @@ from typing import Sequence
 import networkx as nx
 import numpy as np
 
-from .errata import Erratum
-from .errors import LearningError, PreferenceError
-from .preferences import PreferenceDatabase, outcome_string
+from cpnet_lab.errata import Erratum
+from cpnet_lab.errors import LearningError, PreferenceError
+from cpnet_lab.learning.preferences import PreferenceDatabase, outcome_string
 
 __all__ = [
     "LearningOptions",
@@ -961,7 +961,7 @@ class CPTResult:
     options: LearningOptions
 
     def cpt(self) -> dict:
-        """The CPTs in :class:`cpnet_lab.cpnet.CPNet` format, flagged rows left out.
+        """The CPTs in :class:`cpnet_lab.cpnet.network.CPNet` format, flagged rows left out.
 
         Returns
         -------
@@ -1224,7 +1224,7 @@ def learn(source, alpha1: float, alpha2: float, options: LearningOptions | None 
 
 
 def build_cpnet(learned: Learned):
-    """Wrap a :class:`Learned` result in a :class:`cpnet_lab.cpnet.CPNet`.
+    """Wrap a :class:`Learned` result in a :class:`cpnet_lab.cpnet.network.CPNet`.
 
     The CPNet is built with ``incomplete=True`` when some CPT rows are
     flagged; ``net.diagnostics`` holds the :class:`Learned` result.
@@ -1235,9 +1235,9 @@ def build_cpnet(learned: Learned):
 
     Returns
     -------
-    cpnet_lab.cpnet.CPNet
+    cpnet_lab.cpnet.network.CPNet
     """
-    from .cpnet import CPNet
+    from cpnet_lab.cpnet.network import CPNet
 
     names = learned.structure.attributes
     domains = {a: [0, 1] for a in names}
@@ -1265,7 +1265,7 @@ def learn_cpnet(db: PreferenceDatabase, alpha1: float, alpha2: float,
 
     Returns
     -------
-    cpnet_lab.cpnet.CPNet
+    cpnet_lab.cpnet.network.CPNet
         With ``net.diagnostics`` the :class:`Learned` result (g3 matrix,
         comparable attributes, factors, dropped edges, CPT evidence and flags).
 

@@ -24,8 +24,8 @@ dicts ``{var: value}``; every method taking an outcome also accepts a sequence
 matched with Python equality, so NumPy integers (and ``True``/``1.0``) match
 the int value ``1``; returned outcomes always carry the domain's own values.
 
-File formats live in :mod:`cpnet_lab.cpnet_io`, drawing in
-:mod:`cpnet_lab.cpnet_draw`.
+File formats live in :mod:`cpnet_lab.cpnet.io`, drawing in
+:mod:`cpnet_lab.cpnet.draw`.
 """
 
 from __future__ import annotations
@@ -37,9 +37,9 @@ from collections.abc import Mapping, Sequence
 import networkx as nx
 import numpy as np
 
-from .errata import Erratum
-from .errors import CPNetError, CyclicCPNetError
-from .rng import make_rng
+from cpnet_lab.errata import Erratum
+from cpnet_lab.errors import CPNetError, CyclicCPNetError
+from cpnet_lab.rng import make_rng
 
 __all__ = ["CPNet", "random_cpnet", "ERRATA", "MAX_RANKED_OUTCOMES", "MAX_EXHAUSTIVE_OUTCOMES"]
 
@@ -412,7 +412,7 @@ class CPNet:
             Missing, unreadable, malformed file or invalid net; the message
             starts with the path.
         """
-        from . import cpnet_io
+        from cpnet_lab.cpnet import io as cpnet_io
         return cpnet_io.net_from_file(cls, cpnet_io.read_json_dict(path), path, incomplete)
 
     def write_json(self, path, overwrite=False):
@@ -429,7 +429,7 @@ class CPNet:
         pathlib.Path
             The file written.
         """
-        from . import cpnet_io
+        from cpnet_lab.cpnet import io as cpnet_io
         return cpnet_io.write_json_dict(self.to_dict(), path, overwrite=overwrite)
 
     @classmethod
@@ -439,7 +439,7 @@ class CPNet:
         Parsed with :mod:`defusedxml` (no DTDs, no entity expansion).  Parents
         are the variables named in a statement's ``CONDITION`` elements;
         ``PREFERENCE`` elements ``a:b`` (or chains ``a:b:c``) must together form a
-        total order of the domain.  See :mod:`cpnet_lab.cpnet_io`.
+        total order of the domain.  See :mod:`cpnet_lab.cpnet.io`.
 
         Parameters
         ----------
@@ -458,7 +458,7 @@ class CPNet:
             For a missing, malformed, truncated or entity-bearing file, or an
             invalid net; the message starts with the path.
         """
-        from . import cpnet_io
+        from cpnet_lab.cpnet import io as cpnet_io
         return cpnet_io.net_from_file(cls, cpnet_io.read_xml_dict(path), path, incomplete)
 
     def write_xml(self, path, overwrite=False):
@@ -478,9 +478,9 @@ class CPNet:
         Raises
         ------
         CPNetError
-            If the net cannot be written losslessly (see :mod:`cpnet_lab.cpnet_io`).
+            If the net cannot be written losslessly (see :mod:`cpnet_lab.cpnet.io`).
         """
-        from . import cpnet_io
+        from cpnet_lab.cpnet import io as cpnet_io
         return cpnet_io.write_xml_dict(self.to_dict(), path, overwrite=overwrite)
 
     # ------------------------------------------------------------------ structure
@@ -1058,7 +1058,7 @@ class CPNet:
             ``"P7 = 1 ∧ P8 = 1"``) and ``Preference`` (``"P7 = 1 ≻ P7 = 0"``),
             one line per CPT row present.
         """
-        from .cpnet_draw import cpt_table
+        from cpnet_lab.cpnet.draw import cpt_table
         return cpt_table(self, order=order)
 
     def draw(self, ax=None, show_cpt=True, max_rows=4):
@@ -1077,7 +1077,7 @@ class CPNet:
         -------
         matplotlib.axes.Axes
         """
-        from .cpnet_draw import draw
+        from cpnet_lab.cpnet.draw import draw
         return draw(self, ax=ax, show_cpt=show_cpt, max_rows=max_rows)
 
     # ------------------------------------------------------------------ dunder

@@ -4,9 +4,9 @@ The paper's recordings were never published.  This generator produces
 recordings that follow its protocol, so the series runs out of the box:
 
 * **subject** — one right-handed male, 175 cm, right arm of
-  :data:`cpnet_lab.kinematics.HUMAN_ARM` (upper arm + forearm =
-  :data:`~cpnet_lab.kinematics.UPPER_ARM_LENGTH` +
-  :data:`~cpnet_lab.kinematics.FOREARM_LENGTH` ≈ 0.5535 m), shoulder still;
+  :data:`cpnet_lab.arm.kinematics.HUMAN_ARM` (upper arm + forearm =
+  :data:`~cpnet_lab.arm.kinematics.UPPER_ARM_LENGTH` +
+  :data:`~cpnet_lab.arm.kinematics.FOREARM_LENGTH` ≈ 0.5535 m), shoulder still;
 * **motion** — rest with the arm hanging (D0), a reach of 3.9 s of motion
   (3.2 s of it above the chain's speed threshold in the noise-free plan), rest at the target; start
   and end at zero velocity.  The path is minimum jerk (Flash & Hogan 1985)
@@ -18,7 +18,7 @@ recordings that follow its protocol, so the series runs out of the box:
   end are made to fall on planned frames);
 * **reachability** — every sample is checked against the arm: the geometric
   shell ``|L_u − L_f| … L_u + L_f`` around the shoulder and position IK with
-  :func:`cpnet_lab.kinematics.solve_ik` within the joint limits;
+  :func:`cpnet_lab.arm.kinematics.solve_ik` within the joint limits;
 * **sensor** — a virtual Kinect 2.5 m in front of the subject (2–3 m is where
   the paper quotes its best precision, 1.5–3 cm), lens 1.2 m above the floor,
   level, facing the subject, centred on the subject's midline; 30 Hz; error =
@@ -33,7 +33,7 @@ recordings that follow its protocol, so the series runs out of the box:
 :func:`simulate_reach` can be asked for a pattern and guarantees it: the
 planner places the passing points on the requested sides of the Fig. 5
 reference *for the reach the default chain will detect*, and the generator
-runs the chain (:func:`cpnet_lab.preprocessing.process_frame`) on every noisy
+runs the chain (:func:`cpnet_lab.recordings.preprocessing.process_frame`) on every noisy
 candidate and keeps the first whose encoding is the pattern, drawing fresh
 noise (deterministically, from ``seed``) otherwise.  All 512 patterns are
 realised (``benchmarks/bench_roundtrip.py``).
@@ -68,10 +68,14 @@ from typing import Sequence
 
 import numpy as np
 
-from . import encoding, kinematics, paths, preprocessing, recording
-from .errata import Erratum
-from .errors import InputError, RecordingError
-from .rng import make_rng
+from cpnet_lab.recordings import encoding
+from cpnet_lab.arm import kinematics
+from cpnet_lab import paths
+from cpnet_lab.recordings import preprocessing
+from cpnet_lab.recordings import readers as recording
+from cpnet_lab.errata import Erratum
+from cpnet_lab.errors import InputError, RecordingError
+from cpnet_lab.rng import make_rng
 
 __all__ = [
     "FPS",
@@ -102,7 +106,7 @@ ERRATA = (
         kind="reconstruction",
         paper="One subject's Kinect reaches (3–4 s, shoulder still, zero velocity at both ends); the "
               "recordings were not published.",
-        ours="Synthetic recordings from cpnet_lab.simulate: minimum-jerk reaches (Flash & Hogan 1985) "
+        ours="Synthetic recordings from cpnet_lab.recordings.simulate: minimum-jerk reaches (Flash & Hogan 1985) "
              "with a via point, further via points at the passing instants where a requested pattern "
              "needs them, checked reachable by HUMAN_ARM, seen by a virtual Kinect at 2.5 m with "
              "≈2.9 cm RMS error and untracked frames, guaranteed to encode to the requested pattern "
@@ -128,7 +132,7 @@ ERRATA = (
     Erratum(
         key="simulate-planned-detection",
         where="§2.3 protocol ('started at zero velocity … ended at the target at zero velocity', 'three "
-              "or four seconds') and the speed-threshold segmentation of cpnet_lab.recording",
+              "or four seconds') and the speed-threshold segmentation of cpnet_lab.recordings.readers",
         kind="reconstruction",
         paper="No rule for where a reach starts and ends; slow starts and finishes are what patterns such "
               "as 000010000 or 111101111 describe.",
@@ -185,7 +189,7 @@ class KinectPlacement:
         return np.array([self.shoulder_offset, self.shoulder_height - self.camera_height, self.distance])
 
     #: Rotation shoulder frame → Kinect frame: subject forward = −Z, subject left = −X, up = +Y; the
-    #: transpose of :data:`cpnet_lab.recording.ARM_FROM_KINECT` (the subject faces the sensor).
+    #: transpose of :data:`cpnet_lab.recordings.readers.ARM_FROM_KINECT` (the subject faces the sensor).
     rotation = recording.ARM_FROM_KINECT.T
 
     def to_camera(self, points) -> np.ndarray:
@@ -514,7 +518,7 @@ def plan_reach(pattern, target=DEFAULT_TARGET, duration: float = 3.2, rest_befor
     placement : KinectPlacement
         Virtual camera (the chain runs in the camera frame).
     pipeline_options : dict, optional
-        Options of :func:`cpnet_lab.preprocessing.process_frame` the plan is made for.
+        Options of :func:`cpnet_lab.recordings.preprocessing.process_frame` the plan is made for.
     iterations : int
         Rounds of steps 3–4.
     edge_profiles : sequence of (edge_speed, lead, lag)
@@ -643,9 +647,9 @@ def arm_reachable(wrist, use_ik: bool = True, tolerance: float = 1e-6,
 
     Geometric test: the distance from the shoulder must lie in the shell from
     the inner radius (set by the elbow-flexion limit of
-    :data:`~cpnet_lab.kinematics.HUMAN_ARM`) to ``L_u + L_f``, each bound
+    :data:`~cpnet_lab.arm.kinematics.HUMAN_ARM`) to ``L_u + L_f``, each bound
     widened by ``tolerance``; with ``use_ik`` also position IK
-    (:func:`cpnet_lab.kinematics.solve_ik`, from q = 0, within all joint limits)
+    (:func:`cpnet_lab.arm.kinematics.solve_ik`, from q = 0, within all joint limits)
     must converge or leave a position residual of at most ``ik_residual``.
 
     Parameters
@@ -769,9 +773,9 @@ def _document(times, camera_joints, tracked, name: str, pattern: str, seed: int)
         frames.append({"bodies": [{"body_id": 1, "joint_positions": positions}], "frame_id": k,
                        "num_bodies": 1, "timestamp_usec": stamp})
     return {
-        "k4abt_sdk_version": "synthetic (cpnet_lab.simulate; not a real Azure Kinect recording)",
+        "k4abt_sdk_version": "synthetic (cpnet_lab.recordings.simulate; not a real Azure Kinect recording)",
         "source_file": f"{name}.mkv (none: simulated)",
-        "synthetic": {"generator": "cpnet_lab.simulate.simulate_reach", "pattern": pattern, "seed": seed,
+        "synthetic": {"generator": "cpnet_lab.recordings.simulate.simulate_reach", "pattern": pattern, "seed": seed,
                       "note": "SYNTHETIC DATA: minimum-jerk reach of a virtual subject seen by a virtual "
                               "Kinect; joint_orientations are not simulated"},
         "joint_names": list(recording.AZURE_JOINT_NAMES),
@@ -885,7 +889,7 @@ def simulate_reach(pattern, seed: int = 0, name: str = "reach", target=DEFAULT_T
     check_reachability : bool
         Verify the noise-free path with :func:`arm_reachable` (geometry + IK).
     pipeline_options : dict, optional
-        Options of :func:`cpnet_lab.preprocessing.process_frame` under which the
+        Options of :func:`cpnet_lab.recordings.preprocessing.process_frame` under which the
         guarantee holds (default: the chain's defaults).
     **plan_options
         Passed to :func:`plan_reach` (``rest_before``, ``bulge``, ``margin`` ...).

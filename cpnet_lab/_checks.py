@@ -12,7 +12,7 @@ import numbers
 
 import numpy as np
 
-from .errors import InputError
+from cpnet_lab.errors import InputError
 
 __all__ = ["as_float_array", "as_float"]
 

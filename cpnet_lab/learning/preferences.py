@@ -26,8 +26,8 @@ from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 
-from .errata import Erratum
-from .errors import PreferenceError
+from cpnet_lab.errata import Erratum
+from cpnet_lab.errors import PreferenceError
 
 __all__ = [
     "PASSING_POINTS",

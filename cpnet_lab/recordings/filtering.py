@@ -19,9 +19,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errata import Erratum
-from ._validate import as_float_array
-from .errors import InputError
+from cpnet_lab.errata import Erratum
+from cpnet_lab._checks import as_float_array
+from cpnet_lab.errors import InputError
 
 __all__ = ["FILTERS", "mean_filter", "median_filter", "apply_filter", "ERRATA"]
 

@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errata import Erratum
-from ._validate import as_float_array
-from .errors import InputError
+from cpnet_lab.errata import Erratum
+from cpnet_lab._checks import as_float_array
+from cpnet_lab.errors import InputError
 
 __all__ = ["N_POINTS", "RESAMPLING", "resample", "resample_times", "ERRATA"]
 

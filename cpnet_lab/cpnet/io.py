@@ -1,6 +1,6 @@
 """CP-net files: the JSON dictionary form and CRISNER/GenCPnet XML.
 
-Use through :class:`cpnet_lab.cpnet.CPNet` (``read_json``, ``write_json``,
+Use through :class:`cpnet_lab.cpnet.network.CPNet` (``read_json``, ``write_json``,
 ``read_xml``, ``write_xml``); the functions here work on the dictionary form.
 
 CRISNER XML (the format of GenCPnet and iPrefR)::
@@ -41,7 +41,7 @@ from xml.sax.saxutils import escape
 import defusedxml.ElementTree as SafeET
 from defusedxml import DefusedXmlException
 
-from .errors import CPNetError, CpnetLabError, DataFileError
+from cpnet_lab.errors import CPNetError, CpnetLabError, DataFileError
 
 __all__ = ["read_json_dict", "write_json_dict", "read_xml_dict", "write_xml_dict", "net_from_file"]
 
@@ -70,7 +70,7 @@ def _write_text(text: str, path, overwrite: bool) -> Path:
     path = _path(path)
     if path.exists() and not overwrite:
         raise DataFileError(f"{path}: exists already; pass overwrite=True to replace it")
-    from . import paths
+    from cpnet_lab import paths
     try:
         raw = paths.raw_dir().resolve()
     except CpnetLabError:  # no project root (installed elsewhere): no data/raw/ to protect
@@ -98,7 +98,7 @@ def net_from_file(cls, d, path, incomplete):
     Parameters
     ----------
     cls : type
-        :class:`cpnet_lab.cpnet.CPNet` (or a subclass).
+        :class:`cpnet_lab.cpnet.network.CPNet` (or a subclass).
     d : dict
         The dictionary form read from the file.
     path : str or pathlib.Path

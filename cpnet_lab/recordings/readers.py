@@ -24,11 +24,11 @@ The reader-side steps of the §2.3 chain are public functions here:
 :func:`segment_reach` (start/end from wrist speed), :func:`check_gaps`,
 :func:`rest_pose` (D0) and :func:`relative_to_rest` (eq. 3–5).  The one-call
 chain (read → tracked frames → segment → D0 → filter → resample) lives in
-:mod:`cpnet_lab.preprocessing`, which comes after filtering and resampling in
+:mod:`cpnet_lab.recordings.preprocessing`, which comes after filtering and resampling in
 the pipeline; this module imports nothing later than itself.
 
 :data:`ARM_FROM_KINECT` is the one rotation from the paper's Kinect frame to
-the shoulder frame of :data:`cpnet_lab.kinematics.HUMAN_ARM` for a subject
+the shoulder frame of :data:`cpnet_lab.arm.kinematics.HUMAN_ARM` for a subject
 facing the sensor.  No input file is ever modified.
 """
 
@@ -42,8 +42,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .errata import Erratum
-from .errors import InputError, RecordingError
+from cpnet_lab.errata import Erratum
+from cpnet_lab.errors import InputError, RecordingError
 
 __all__ = [
     "AZURE_JOINT_NAMES",
@@ -94,10 +94,10 @@ _TRACKED_WORDS = {"true": 1, "false": 0}
 AZURE_TO_KINECT = np.diag([-1.0, -1.0, 1.0])
 
 #: Rotation from the paper's Kinect frame (X left as seen from the sensor, Y up, Z the direction the
-#: camera faces) to the shoulder frame of :data:`cpnet_lab.kinematics.HUMAN_ARM` (x forward, y left,
+#: camera faces) to the shoulder frame of :data:`cpnet_lab.arm.kinematics.HUMAN_ARM` (x forward, y left,
 #: z up) of a subject facing the sensor: forward = −Z, left = −X, up = +Y.  ``p_arm = R @ p_kinect``
 #: for directions; its transpose maps shoulder-frame directions to the Kinect frame.  The one
-#: definition of the convention (imported by :mod:`cpnet_lab.simulate` and :mod:`cpnet_lab.metrics`).
+#: definition of the convention (imported by :mod:`cpnet_lab.recordings.simulate` and :mod:`cpnet_lab.planning.metrics`).
 ARM_FROM_KINECT = np.array([[0.0, 0.0, -1.0],
                             [-1.0, 0.0, 0.0],
                             [0.0, 1.0, 0.0]])
@@ -584,7 +584,7 @@ def drop_untracked(recording: pd.DataFrame) -> pd.DataFrame:
 def _neighbourhood_mean(positions: np.ndarray, radius: int) -> np.ndarray:
     """Mean over the 2 radius + 1 frames centred on each frame, shrunk at the ends, shape of input.
 
-    The same neighbourhood mean as eq. (6) (:func:`cpnet_lab.filtering.mean_filter`, which a test
+    The same neighbourhood mean as eq. (6) (:func:`cpnet_lab.recordings.filtering.mean_filter`, which a test
     checks it against), computed here so that segmentation does not depend on a later stage.
     """
     if isinstance(radius, bool) or not isinstance(radius, (int, np.integer)) or radius < 0:

@@ -1,12 +1,12 @@
 """Binary acyclic CP-nets as arrays, and a second, consistency-based learner.
 
-This module supports :mod:`cpnet_lab.validation`, the entry module of the
+This module supports :mod:`cpnet_lab.validation.experiments`, the entry module of the
 validation stage; import from there.  It holds
 
 * :class:`TableNet`, a binary acyclic CP-net stored as parent index tuples and
   one preferred-value array per variable, fast enough to orient thousands of
   comparisons per millisecond.  It converts to and from the
-  :class:`cpnet_lab.cpnet.CPNet` dictionary format, so every metric accepts the
+  :class:`cpnet_lab.cpnet.network.CPNet` dictionary format, so every metric accepts the
   output of any learner;
 * :func:`learn_consistent_cpnet`, a learner in the line of Dimopoulos, Michael
   and Athienitou (IJCAI 2009, "Ceteris paribus preference elicitation with
@@ -39,8 +39,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errata import Erratum
-from .errors import CPNetError, CyclicCPNetError, InputError, LearningError
+from cpnet_lab.errata import Erratum
+from cpnet_lab.errors import CPNetError, CyclicCPNetError, InputError, LearningError
 
 __all__ = [
     "TableNet",
@@ -423,7 +423,7 @@ class TableNet:
 
     # ------------------------------------------------------------------ conversion
     def to_dict(self) -> dict:
-        """The :class:`cpnet_lab.cpnet.CPNet` dictionary (domains, parents, cpt).
+        """The :class:`cpnet_lab.cpnet.network.CPNet` dictionary (domains, parents, cpt).
 
         Returns
         -------
@@ -452,13 +452,13 @@ class TableNet:
         return all((table >= 0).all() for table in self.tables)
 
     def to_cpnet(self):
-        """Build a :class:`cpnet_lab.cpnet.CPNet` (``incomplete=True`` if rows are missing).
+        """Build a :class:`cpnet_lab.cpnet.network.CPNet` (``incomplete=True`` if rows are missing).
 
         Returns
         -------
-        cpnet_lab.cpnet.CPNet
+        cpnet_lab.cpnet.network.CPNet
         """
-        from .cpnet import CPNet
+        from cpnet_lab.cpnet.network import CPNet
 
         spec = self.to_dict()
         return CPNet(spec["domains"], spec["parents"], spec["cpt"], incomplete=not self.is_complete())
@@ -585,7 +585,7 @@ def learn_consistent_cpnet(comparisons: Comparisons, max_parents: int = 2, toler
         violation rate (largest sets allowed) is placed and counted in
         ``diagnostics["relaxed_steps"]``.
     as_cpnet : bool, optional
-        Return a :class:`cpnet_lab.cpnet.CPNet` (default) or a :class:`TableNet`.
+        Return a :class:`cpnet_lab.cpnet.network.CPNet` (default) or a :class:`TableNet`.
 
     Returns
     -------

@@ -15,7 +15,7 @@ drawn from known ("planted") CP-nets:
   :func:`pairwise_accuracy` (held-out comparisons), :func:`optimum_hamming`,
   all gathered by :func:`evaluate`;
 * two learners behind one interface, :func:`learn`: ``"alg2"`` (the paper's
-  Alg. 2 + Alg. 3, :func:`cpnet_lab.learning.learn_cpnet`) and
+  Alg. 2 + Alg. 3, :func:`cpnet_lab.learning.core.learn_cpnet`) and
   ``"consistency"`` (:func:`learn_consistent_cpnet`, after Dimopoulos et al.
   2009);
 * experiments: :func:`learning_curve`, and on the paper's ten trajectories
@@ -31,11 +31,10 @@ import time
 
 import numpy as np
 
-from .errata import Erratum
-from .errors import InputError, LearningError
-from .rng import make_rng, spawn
-from .validation_learners import ERRATA as _LEARNER_ERRATA
-from .validation_learners import Comparisons, TableNet, _binary_matrix, learn_consistent_cpnet
+from cpnet_lab.errata import Erratum
+from cpnet_lab.errors import InputError, LearningError
+from cpnet_lab.rng import make_rng, spawn
+from cpnet_lab.validation.learners import Comparisons, TableNet, _binary_matrix, learn_consistent_cpnet
 
 __all__ = [
     "TableNet", "Comparisons", "learn_consistent_cpnet",
@@ -47,7 +46,7 @@ __all__ = [
     "plot_learning_curves", "plot_edge_stability", "ERRATA",
 ]
 
-ERRATA = _LEARNER_ERRATA + (
+ERRATA = (
     Erratum(
         key="validation-planted-nets",
         where="beyond the paper (planted CP-nets)",
@@ -177,7 +176,7 @@ def planted_cpnet(n_variables: int = 9, max_parents: int = 2, seed=None, names=N
     names : sequence of str, optional
         Variable names, default ``X1..Xn``.
 
-    Unlike :func:`cpnet_lab.cpnet.random_cpnet` (any domain size, CPT rows drawn
+    Unlike :func:`cpnet_lab.cpnet.network.random_cpnet` (any domain size, CPT rows drawn
     independently, so a drawn parent may not matter), every edge of a planted
     net changes some preference, so edge recovery is well defined.
 
@@ -185,7 +184,7 @@ def planted_cpnet(n_variables: int = 9, max_parents: int = 2, seed=None, names=N
     -------
     TableNet
         Every CPT depends on each of its parents (no invisible edge).  Use
-        :meth:`TableNet.to_cpnet` for a :class:`cpnet_lab.cpnet.CPNet`.
+        :meth:`TableNet.to_cpnet` for a :class:`cpnet_lab.cpnet.network.CPNet`.
 
     Raises
     ------
@@ -383,7 +382,7 @@ def flip_comparisons(comparisons: Comparisons, noise: float, seed=None) -> Compa
 
 # ---------------------------------------------------------------------- adapters
 def to_preference_database(comparisons: Comparisons):
-    """Convert :class:`Comparisons` to a :class:`cpnet_lab.preferences.PreferenceDatabase`.
+    """Convert :class:`Comparisons` to a :class:`cpnet_lab.learning.preferences.PreferenceDatabase`.
 
     Parameters
     ----------
@@ -391,9 +390,9 @@ def to_preference_database(comparisons: Comparisons):
 
     Returns
     -------
-    cpnet_lab.preferences.PreferenceDatabase
+    cpnet_lab.learning.preferences.PreferenceDatabase
     """
-    from .preferences import PreferenceDatabase
+    from cpnet_lab.learning.preferences import PreferenceDatabase
 
     if not isinstance(comparisons, Comparisons):
         raise InputError(f"to_preference_database needs Comparisons, got {type(comparisons).__name__}")
@@ -401,7 +400,7 @@ def to_preference_database(comparisons: Comparisons):
 
 
 def comparisons_from_database(database) -> Comparisons:
-    """Convert a :class:`cpnet_lab.preferences.PreferenceDatabase` (or Comparisons) to :class:`Comparisons`.
+    """Convert a :class:`cpnet_lab.learning.preferences.PreferenceDatabase` (or Comparisons) to :class:`Comparisons`.
 
     Parameters
     ----------
@@ -598,7 +597,7 @@ ALG2_DEFAULTS = {"alpha1": 0.1, "alpha2": 0.6}
 
 
 def _learn_alg2(train: Comparisons, **options):
-    from .learning import learn_cpnet
+    from cpnet_lab.learning.core import learn_cpnet
 
     return learn_cpnet(to_preference_database(train), **{**ALG2_DEFAULTS, **options})
 
@@ -623,7 +622,7 @@ def learn(name: str, train, attributes=None, **options):
     Parameters
     ----------
     name : {"alg2", "alg2_vote", "consistency"}
-        ``"alg2"``: the paper's Alg. 2 + Alg. 3 (:func:`cpnet_lab.learning.learn_cpnet`,
+        ``"alg2"``: the paper's Alg. 2 + Alg. 3 (:func:`cpnet_lab.learning.core.learn_cpnet`,
         options ``alpha1``, ``alpha2``, ...); ``"alg2_vote"``: the same with
         Alg. 3 read as a ceteris-paribus vote; ``"consistency"``:
         :func:`learn_consistent_cpnet` (options ``max_parents``, ``tolerance``).
@@ -751,18 +750,18 @@ def paper_data() -> dict:
     dict
         ``outcomes`` (int8 array, shape (10, 9), best first), ``scores``
         (shape (10,)), ``names``, ``attributes`` (``P1..P9``) and
-        ``alg2_options`` (``alpha1``, ``alpha2`` of :mod:`cpnet_lab.dataset`).
+        ``alg2_options`` (``alpha1``, ``alpha2`` of :mod:`cpnet_lab.reproduction.dataset`).
 
     Raises
     ------
     InputError
-        If :mod:`cpnet_lab.dataset` does not define the data set yet.
+        If :mod:`cpnet_lab.reproduction.dataset` does not define the data set yet.
     """
-    from . import dataset
-    from .preferences import as_outcome
+    from cpnet_lab.reproduction import dataset
+    from cpnet_lab.learning.preferences import as_outcome
 
     if not dataset.OUTCOMES or not dataset.SCORES or dataset.ALPHA1 is None or dataset.ALPHA2 is None:
-        raise InputError("cpnet_lab.dataset defines no reconstructed data set yet "
+        raise InputError("cpnet_lab.reproduction.dataset defines no reconstructed data set yet "
                          "(OUTCOMES, SCORES, ALPHA1, ALPHA2 are empty)")
     attributes = tuple(f"P{i}" for i in range(1, 10))
     outcomes = np.array([as_outcome(o, len(attributes)) for o in dataset.OUTCOMES], dtype=np.int8)

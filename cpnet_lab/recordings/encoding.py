@@ -18,9 +18,9 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from .errata import Erratum
-from ._validate import as_float_array
-from .errors import EncodingError
+from cpnet_lab.errata import Erratum
+from cpnet_lab._checks import as_float_array
+from cpnet_lab.errors import EncodingError
 
 __all__ = [
     "N_POINTS",
@@ -421,7 +421,7 @@ def choice_table(trajectories_by_choice: Mapping):
     ----------
     trajectories_by_choice : mapping of (filter, resampling, name) to array_like, shape (11, 3)
         D0-relative trajectories (m), e.g. from
-        :func:`cpnet_lab.preprocessing.trajectories_by_choice`.
+        :func:`cpnet_lab.recordings.preprocessing.trajectories_by_choice`.
 
     Returns
     -------

@@ -1,7 +1,7 @@
 """The alpha explorer: ipywidgets sliders for alpha1 and alpha2 over the learned CP-net.
 
-All computing is done by the pure function :func:`cpnet_lab.learning.learn`
-on counts computed once per database (:class:`cpnet_lab.learning.EvidenceCounts`);
+All computing is done by the pure function :func:`cpnet_lab.learning.core.learn`
+on counts computed once per database (:class:`cpnet_lab.learning.core.EvidenceCounts`);
 this module only wires sliders to it and redraws.  :func:`render` is the
 drawing used on each update, callable without widgets (nbmake exercises it);
 :func:`alpha_explorer` builds the sliders, which also works headless (no front
@@ -12,11 +12,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from . import dataset
-from .learning import EvidenceCounts, Learned, build_cpnet, learn, table2
-from .learning_plots import structure_class
-from .preferences import PreferenceDatabase
-from .errors import LearningError
+from cpnet_lab.reproduction import dataset
+from cpnet_lab.learning.core import EvidenceCounts, Learned, build_cpnet, learn, table2
+from cpnet_lab.reproduction.plots import structure_class
+from cpnet_lab.learning.preferences import PreferenceDatabase
+from cpnet_lab.errors import LearningError
 
 __all__ = ["Rendering", "render", "AlphaExplorer", "alpha_explorer"]
 
@@ -30,14 +30,14 @@ class Rendering:
     figure : matplotlib.figure.Figure
         The network with its CPTs beside the nodes; the title names the
         thresholds, the optimum and how the structure relates to Fig. 6.
-    learned : cpnet_lab.learning.Learned
+    learned : cpnet_lab.learning.core.Learned
     cpt : pandas.DataFrame
-        Every CPT row (:func:`cpnet_lab.learning.table2`: ``Variable``,
+        Every CPT row (:func:`cpnet_lab.learning.core.table2`: ``Variable``,
         ``Condition``, ``Preference``, ``status``, ``printed``).
     optimum : str
         E.g. ``"000001111"``; ``?`` where a flagged row leaves it open.
     structure : str
-        One of :data:`cpnet_lab.learning_plots.PHASE_CLASSES`.
+        One of :data:`cpnet_lab.reproduction.plots.PHASE_CLASSES`.
     """
 
     figure: object
@@ -57,7 +57,7 @@ def render(counts: EvidenceCounts, alpha1: float, alpha2: float, **options) -> R
     alpha1, alpha2 : float
         Thresholds in [0, 1].
     **options
-        Fields of :class:`cpnet_lab.learning.LearningOptions`.
+        Fields of :class:`cpnet_lab.learning.core.LearningOptions`.
 
     Returns
     -------
@@ -68,7 +68,7 @@ def render(counts: EvidenceCounts, alpha1: float, alpha2: float, **options) -> R
     ------
     LearningError
         Alpha outside [0, 1], an unknown option, or counts that are not
-        :class:`~cpnet_lab.learning.EvidenceCounts`.
+        :class:`~cpnet_lab.learning.core.EvidenceCounts`.
     """
     if not isinstance(counts, EvidenceCounts):
         raise LearningError(f"render() needs EvidenceCounts, got {type(counts).__name__}")
@@ -168,13 +168,13 @@ def alpha_explorer(db: PreferenceDatabase | None = None, alpha1: float = dataset
     Parameters
     ----------
     db : PreferenceDatabase, optional
-        Default: the reconstructed data set (:func:`cpnet_lab.dataset.database`).
+        Default: the reconstructed data set (:func:`cpnet_lab.reproduction.dataset.database`).
     alpha1, alpha2 : float
         Initial slider values, in [0, 1].
     step : float
         Slider step, in (0, 1].
     **options
-        Fields of :class:`cpnet_lab.learning.LearningOptions`.
+        Fields of :class:`cpnet_lab.learning.core.LearningOptions`.
 
     Returns
     -------

@@ -6,7 +6,7 @@ like movement characteristics" but measures nothing.  This module turns an
 continuous path timed like the subject's reaches, and measures it:
 
 * :func:`smooth_path` — the points as knots at equal time steps (the recordings
-  are resampled uniformly in time, :mod:`cpnet_lab.resampling`), joined by the
+  are resampled uniformly in time, :mod:`cpnet_lab.recordings.resampling`), joined by the
   minimum-jerk interpolant through via-points (a C⁴ quintic spline, Flash &
   Hogan 1985) with zero velocity and acceleration at start and end; a clamped
   cubic (minimum acceleration) is the alternative;
@@ -15,11 +15,11 @@ continuous path timed like the subject's reaches, and measures it:
 * :func:`path_metrics` / :func:`metrics_table` — path length, duration,
   dimensionless jerk, peak-to-mean speed ratio (1.875 for a minimum-jerk
   reach), deviation from the minimum-jerk path and joint-space travel of the
-  human arm (:data:`cpnet_lab.kinematics.HUMAN_ARM`, by IK).
+  human arm (:data:`cpnet_lab.arm.kinematics.HUMAN_ARM`, by IK).
 
 Frames: recordings are in Kinect axes relative to D0 (§2.3: x to the camera's
 left, y up, z along the camera's view).  :func:`to_arm_frame` places them in
-the shoulder frame of :data:`~cpnet_lab.kinematics.HUMAN_ARM` (x forward, y
+the shoulder frame of :data:`~cpnet_lab.arm.kinematics.HUMAN_ARM` (x forward, y
 left, z up) for a subject facing the camera, with D0 the wrist of the hanging
 arm.
 """
@@ -32,11 +32,11 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from .errors import PlanningError
-from .kinematics import HUMAN_ARM, DHTable, forward_kinematics, solve_ik
+from cpnet_lab.errors import PlanningError
+from cpnet_lab.arm.kinematics import HUMAN_ARM, DHTable, forward_kinematics, solve_ik
 # Kinect axes (x camera-left, y up, z camera view) → shoulder frame (x forward, y left, z up) of a
-# subject facing the camera; defined once, with the camera frame, in cpnet_lab.recording.
-from .recording import ARM_FROM_KINECT
+# subject facing the camera; defined once, with the camera frame, in cpnet_lab.recordings.readers.
+from cpnet_lab.recordings.readers import ARM_FROM_KINECT
 
 __all__ = [
     "TIMINGS",
@@ -297,7 +297,7 @@ def to_arm_frame(positions, dh_table: DHTable = HUMAN_ARM, rotation=ARM_FROM_KIN
     positions : array_like, shape (M, 3)
         m, relative to D0, Kinect axes.
     dh_table : DHTable, optional
-        The arm (default :data:`~cpnet_lab.kinematics.HUMAN_ARM`).
+        The arm (default :data:`~cpnet_lab.arm.kinematics.HUMAN_ARM`).
     rotation : array_like, shape (3, 3), optional
         Kinect axes to the shoulder frame (default :data:`ARM_FROM_KINECT`).
 

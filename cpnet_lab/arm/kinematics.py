@@ -37,10 +37,10 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from ._validate import as_float, as_float_array
-from .errata import Erratum
-from .errors import JointLimitError, KinematicsError
-from .rng import make_rng
+from cpnet_lab._checks import as_float, as_float_array
+from cpnet_lab.errata import Erratum
+from cpnet_lab.errors import JointLimitError, KinematicsError
+from cpnet_lab.rng import make_rng
 
 __all__ = [
     "DHJoint",
@@ -964,7 +964,7 @@ def solve_ik(model, targets, q0=None, *, frame=None, max_iterations: int = 100, 
     ``qpsolvers``; it also pulls in ``qpsolvers`` (which needs SciPy, not in
     this environment), a QP back end and ``loop-rate-limiters``.  The
     position limits it would enforce are handled here by projection, and
-    joint speeds are checked after the replay (:func:`cpnet_lab.planning.replay`
+    joint speeds are checked after the replay (:func:`cpnet_lab.planning.core.replay`
     reports peak speed over limit).  This loop reaches 1e-9 m on 4,000 KR210
     poses in about 0.12 s (``benchmarks/bench_ik.py``).
     """

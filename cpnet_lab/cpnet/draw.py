@@ -1,11 +1,11 @@
 """Presentation of a CP-net: Table 2 layout (:func:`cpt_table`) and Fig. 6 drawing (:func:`draw`).
 
-Use through :meth:`cpnet_lab.cpnet.CPNet.cpt_table` and :meth:`cpnet_lab.cpnet.CPNet.draw`.
+Use through :meth:`cpnet_lab.cpnet.network.CPNet.cpt_table` and :meth:`cpnet_lab.cpnet.network.CPNet.draw`.
 """
 
 from __future__ import annotations
 
-from .errors import CPNetError
+from cpnet_lab.errors import CPNetError
 
 __all__ = ["cpt_table", "draw", "condition_text", "preference_text", "optimal_sweep"]
 

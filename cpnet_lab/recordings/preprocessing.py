@@ -1,12 +1,12 @@
 """The one-call §2.3 chain: recording → 11-point wrist trajectory (Alg. 1, eq. 3–6, resampling).
 
-read (:mod:`cpnet_lab.recording`) → :func:`~cpnet_lab.recording.drop_untracked`
+read (:mod:`cpnet_lab.recordings.readers`) → :func:`~cpnet_lab.recordings.readers.drop_untracked`
 (Alg. 1: skip and count untracked frames) →
-:func:`~cpnet_lab.recording.segment_reach` (start/end from wrist speed) →
-:func:`~cpnet_lab.recording.check_gaps` → :func:`~cpnet_lab.recording.rest_pose`
-(D0) → :func:`~cpnet_lab.recording.relative_to_rest` (eq. 3–5) → filter
-(eq. 6, :mod:`cpnet_lab.filtering`) → crop to the reach → resample to 11 points
-(:mod:`cpnet_lab.resampling`).
+:func:`~cpnet_lab.recordings.readers.segment_reach` (start/end from wrist speed) →
+:func:`~cpnet_lab.recordings.readers.check_gaps` → :func:`~cpnet_lab.recordings.readers.rest_pose`
+(D0) → :func:`~cpnet_lab.recordings.readers.relative_to_rest` (eq. 3–5) → filter
+(eq. 6, :mod:`cpnet_lab.recordings.filtering`) → crop to the reach → resample to 11 points
+(:mod:`cpnet_lab.recordings.resampling`).
 
 :func:`process_recording` (a file) and :func:`process_frame` (a reader's
 DataFrame) run it and keep every intermediate in a :class:`ProcessedReach`;
@@ -14,8 +14,8 @@ DataFrame) run it and keep every intermediate in a :class:`ProcessedReach`;
 Fig. 4 drawings and the filter comparison plot the chain's output.
 
 In the pipeline this module comes after resampling and before encoding; it
-imports :mod:`~cpnet_lab.recording`, :mod:`~cpnet_lab.filtering` and
-:mod:`~cpnet_lab.resampling` only.  No input file is ever modified.
+imports :mod:`~cpnet_lab.recordings.readers`, :mod:`~cpnet_lab.recordings.filtering` and
+:mod:`~cpnet_lab.recordings.resampling` only.  No input file is ever modified.
 """
 
 from __future__ import annotations
@@ -27,10 +27,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import filtering, resampling
-from .errata import Erratum
-from .errors import InputError, RecordingError
-from .recording import (ReachSegment, arm_frames, check_gaps, drop_untracked, read_recording,
+from cpnet_lab.recordings import filtering
+from cpnet_lab.recordings import resampling
+from cpnet_lab.errata import Erratum
+from cpnet_lab.errors import InputError, RecordingError
+from cpnet_lab.recordings.readers import (ReachSegment, arm_frames, check_gaps, drop_untracked, read_recording,
                         relative_to_rest, rest_pose, segment_reach)
 
 __all__ = [
@@ -280,7 +281,7 @@ def trajectories_by_choice(files, filters=("mean", "median", "none"), methods=("
     -------
     dict
         ``(filter, method, name)`` → trajectory, shape (11, 3), metres; filter outermost, then
-        method, then the order of ``files`` (feed it to :func:`cpnet_lab.encoding.choice_table`).
+        method, then the order of ``files`` (feed it to :func:`cpnet_lab.recordings.encoding.choice_table`).
 
     Raises
     ------

@@ -1,13 +1,13 @@
 """The whole chain of the paper: recordings -> encoding -> database -> CP-net -> Table 2 -> optimum.
 
 :func:`reproduce_paper` runs it on the reconstructed data set of
-:mod:`cpnet_lab.dataset`.  It reads the raw recordings when they exist
+:mod:`cpnet_lab.reproduction.dataset`.  It reads the raw recordings when they exist
 (``data/raw/learn10_scores.csv`` and the ``data/raw/learn10_*.json`` files it
-lists, see :func:`cpnet_lab.dataset.raw_recordings`): each recording is
-filtered and resampled by :func:`cpnet_lab.preprocessing.load_trajectory`,
-encoded by :func:`cpnet_lab.encoding.encode`, and the subject's scores turn
+lists, see :func:`cpnet_lab.reproduction.dataset.raw_recordings`): each recording is
+filtered and resampled by :func:`cpnet_lab.recordings.preprocessing.load_trajectory`,
+encoded by :func:`cpnet_lab.recordings.encoding.encode`, and the subject's scores turn
 the encoded outcomes into the 45 comparisons.  Until the recordings exist it
-starts from the encoded outcomes stored in :mod:`cpnet_lab.dataset`
+starts from the encoded outcomes stored in :mod:`cpnet_lab.reproduction.dataset`
 (``source="dataset"``); ``source="auto"`` picks whichever is available.
 """
 
@@ -17,11 +17,12 @@ import csv
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import dataset, paths
-from .errata import Erratum
-from .errors import DataFileError, InputError
-from .learning import LearningOptions, learn, build_cpnet, table2
-from .preferences import PreferenceDatabase, outcome_string
+from cpnet_lab.reproduction import dataset
+from cpnet_lab import paths
+from cpnet_lab.errata import Erratum
+from cpnet_lab.errors import DataFileError, InputError
+from cpnet_lab.learning.core import LearningOptions, learn, build_cpnet, table2
+from cpnet_lab.learning.preferences import PreferenceDatabase, outcome_string
 
 __all__ = ["Reproduction", "reproduce_paper", "load_raw_database", "ERRATA"]
 
@@ -57,10 +58,10 @@ class Reproduction:
         The 45 comparisons.
     table1 : pandas.DataFrame
         Table 1's three comparisons in its O_g / O_b layout, taken from the database.
-    cpnet : cpnet_lab.cpnet.CPNet
-        The learned net, ``cpnet.diagnostics`` the :class:`cpnet_lab.learning.Learned`.
+    cpnet : cpnet_lab.cpnet.network.CPNet
+        The learned net, ``cpnet.diagnostics`` the :class:`cpnet_lab.learning.core.Learned`.
     table2 : pandas.DataFrame
-        :func:`cpnet_lab.learning.table2` (all rows, ``printed`` marks Table 2's).
+        :func:`cpnet_lab.learning.core.table2` (all rows, ``printed`` marks Table 2's).
     optimum : str
         The optimal outcome, e.g. ``"000001111"``.
     alpha1, alpha2 : float
@@ -102,8 +103,8 @@ def load_raw_database(directory: Path | None = None):
     DataFileError
         Missing scores file or recording, or a malformed scores row.
     """
-    from .encoding import encode
-    from .preprocessing import load_trajectory
+    from cpnet_lab.recordings.encoding import encode
+    from cpnet_lab.recordings.preprocessing import load_trajectory
 
     directory = Path(directory) if directory is not None else paths.raw_dir()
     scores_path = directory / dataset.RAW_SCORES_FILE
@@ -141,12 +142,12 @@ def reproduce_paper(alpha1: float = dataset.ALPHA1, alpha2: float = dataset.ALPH
         Thresholds of Alg. 2 in [0, 1]; default the reconstructed values.
     source : {"auto", "raw", "dataset"}
         ``"raw"``: recordings in ``data/raw/``; ``"dataset"``: the encoded
-        outcomes of :mod:`cpnet_lab.dataset`; ``"auto"``: raw if the scores
+        outcomes of :mod:`cpnet_lab.reproduction.dataset`; ``"auto"``: raw if the scores
         file exists.
     directory : pathlib.Path, optional
         Raw-data directory, default :func:`cpnet_lab.paths.raw_dir`.
     options, **overrides
-        Learner options (:class:`cpnet_lab.learning.LearningOptions`).
+        Learner options (:class:`cpnet_lab.learning.core.LearningOptions`).
 
     Returns
     -------

@@ -3,7 +3,7 @@
 The paper learns Fig. 6 and Table 2 from "10 trajectories arranged according
 to the score ... 45 comparisons" but publishes only Table 1's five outcomes.
 This module reconstructs a data set on which the *literal* Alg. 2 + Alg. 3
-(:mod:`cpnet_lab.learning` with default options) give exactly the published
+(:mod:`cpnet_lab.learning.core` with default options) give exactly the published
 results, and keeps the search that derived it:
 
 * 10 distinct 9-bit outcomes containing Table 1's five (:data:`TABLE1_OUTCOMES`);
@@ -43,11 +43,11 @@ from typing import Sequence
 
 import numpy as np
 
-from .errata import Erratum
-from .errors import InputError
-from .learning import EvidenceCounts, LearningOptions, learn, learn_structure, table2
-from .preferences import PreferenceDatabase, as_outcome, outcome_string
-from .rng import make_rng
+from cpnet_lab.errata import Erratum
+from cpnet_lab.errors import InputError
+from cpnet_lab.learning.core import EvidenceCounts, LearningOptions, learn, learn_structure, table2
+from cpnet_lab.learning.preferences import PreferenceDatabase, as_outcome, outcome_string
+from cpnet_lab.rng import make_rng
 
 __all__ = [
     "TABLE1_OUTCOMES",

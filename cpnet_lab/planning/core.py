@@ -7,7 +7,7 @@ how nine bits become a path nor shows the replay.  This module does both:
 
 * :func:`decode_outcome` — a 9-bit outcome plus the recorded 11-point
   trajectories (and their ranks) give an 11-point path whose encoding is the
-  outcome, then a smooth timed path through it (:func:`cpnet_lab.metrics.smooth_path`);
+  outcome, then a smooth timed path through it (:func:`cpnet_lab.planning.metrics.smooth_path`);
 * :func:`knn_baseline`, :func:`best_ranked_baseline`, :func:`find_outcome` —
   what a K-nearest-neighbour planner or the best sample give instead, and
   whether the optimum was sampled at all;
@@ -20,7 +20,7 @@ how nine bits become a path nor shows the replay.  This module does both:
 * plotting helpers for Fig. 7, the joint trajectories and the 3-D animation.
 
 Coordinates of trajectories: m, relative to D0, Kinect axes (see
-:mod:`cpnet_lab.metrics`).
+:mod:`cpnet_lab.planning.metrics`).
 """
 
 from __future__ import annotations
@@ -30,14 +30,14 @@ from typing import Sequence
 
 import numpy as np
 
-from .encoding import N_BITS, N_POINTS, check_trajectory, encode, encoding_margins
-from .errata import Erratum
-from .errors import DataFileError, EncodingError, PlanningError, RecordingError
-from .kinematics import (HUMAN_ARM, KR210, DHTable, IKResult, build_model, forward_kinematics,
+from cpnet_lab.recordings.encoding import N_BITS, N_POINTS, check_trajectory, encode, encoding_margins
+from cpnet_lab.errata import Erratum
+from cpnet_lab.errors import DataFileError, EncodingError, PlanningError, RecordingError
+from cpnet_lab.arm.kinematics import (HUMAN_ARM, KR210, DHTable, IKResult, build_model, forward_kinematics,
                          manipulability, solve_ik)
-from .metrics import (ARM_FROM_KINECT, DEFAULT_DURATION, DEFAULT_RATE, SmoothPath, _check_duration_rate,
+from cpnet_lab.planning.metrics import (ARM_FROM_KINECT, DEFAULT_DURATION, DEFAULT_RATE, SmoothPath, _check_duration_rate,
                       metrics_table, minimum_jerk, path_metrics, smooth_path, to_arm_frame)
-from . import paths
+from cpnet_lab import paths
 
 __all__ = [
     "RECORDED_SOURCES",
@@ -86,7 +86,7 @@ ERRATA = (
         paper="The 10 scored recordings are not published.",
         ours="recorded_trajectories(source='auto'): data/raw/learn10_scores.csv and the learn10_<name>.json "
              "recordings it lists, each through the default §2.3 chain, when they exist; otherwise the same "
-             "recordings generated in memory by cpnet_lab.simulate (seeds SIMULATED_SEED + k) and run "
+             "recordings generated in memory by cpnet_lab.recordings.simulate (seeds SIMULATED_SEED + k) and run "
              "through the same chain. Ranks are competition ranks of the scores (ties share a rank).",
         why="One function decides, so the notebooks have no branching and switch to the files as soon "
             "as scripts/make_raw_data.py writes them.",
@@ -205,7 +205,7 @@ def check_trajectory_set(trajectories, ranks=None, names: Sequence[str] | None =
     ----------
     trajectories : array_like, shape (K, 11, 3)
         K >= 1 trajectories, m, relative to D0 (each checked by
-        :func:`cpnet_lab.encoding.check_trajectory`).
+        :func:`cpnet_lab.recordings.encoding.check_trajectory`).
     ranks : array_like of int, shape (K,), optional
         1 = best; ties allowed.  None: all equal.
     names : sequence of str, optional
@@ -279,7 +279,7 @@ class RecordedSet:
     Attributes
     ----------
     names : tuple of str
-        Trajectory names, best first (as in :mod:`cpnet_lab.dataset`).
+        Trajectory names, best first (as in :mod:`cpnet_lab.reproduction.dataset`).
     trajectories : numpy.ndarray, shape (K, 11, 3)
         m, relative to D0, Kinect axes (the §2.3 chain's output).
     scores : numpy.ndarray, shape (K,)
@@ -289,7 +289,7 @@ class RecordedSet:
     patterns : tuple of str
         Fig. 5 encoding of each trajectory.
     expected_patterns : tuple of str
-        The patterns :mod:`cpnet_lab.dataset` says the recordings have.
+        The patterns :mod:`cpnet_lab.reproduction.dataset` says the recordings have.
     durations : numpy.ndarray, shape (K,)
         Duration of each detected reach segment, s.
     source : str
@@ -369,12 +369,12 @@ def recorded_trajectories(source: str = "auto", directory=None, seed: int = SIMU
     The one place that decides where the notebooks' trajectories come from:
 
     * ``"raw"``: ``<directory>/learn10_scores.csv`` (columns ``file,name,score``,
-      see :func:`cpnet_lab.dataset.raw_recordings`) and the recordings it
+      see :func:`cpnet_lab.reproduction.dataset.raw_recordings`) and the recordings it
       lists, each run through the §2.3 chain
-      (:func:`cpnet_lab.preprocessing.process_recording`, whose
-      ``trajectory`` is :func:`~cpnet_lab.preprocessing.load_trajectory`);
+      (:func:`cpnet_lab.recordings.preprocessing.process_recording`, whose
+      ``trajectory`` is :func:`~cpnet_lab.recordings.preprocessing.load_trajectory`);
     * ``"simulated"``: the same recordings generated in memory by
-      :func:`cpnet_lab.simulate.simulate_reach` (the generator
+      :func:`cpnet_lab.recordings.simulate.simulate_reach` (the generator
       ``scripts/make_raw_data.py`` uses; recording k with seed ``seed + k``)
       and run through the same chain; nothing is written;
     * ``"auto"`` (default): ``"raw"`` if the scores file exists, else ``"simulated"``.
@@ -403,7 +403,10 @@ def recorded_trajectories(source: str = "auto", directory=None, seed: int = SIMU
     """
     from pathlib import Path
 
-    from . import dataset, preprocessing, recording, simulate
+    from cpnet_lab.reproduction import dataset
+    from cpnet_lab.recordings import preprocessing
+    from cpnet_lab.recordings import readers as recording
+    from cpnet_lab.recordings import simulate
 
     if source not in RECORDED_SOURCES:
         raise PlanningError(f"source must be one of {RECORDED_SOURCES}, got {source!r}")
@@ -438,7 +441,7 @@ def recorded_trajectories(source: str = "auto", directory=None, seed: int = SIMU
             scores.append(float(score))
             files.append(file)
         note = (f"{scores_path} not found, so the {len(files)} recordings were generated in memory with "
-                f"cpnet_lab.simulate.simulate_reach (seeds {int(seed)}..{int(seed) + len(files) - 1}), the "
+                f"cpnet_lab.recordings.simulate.simulate_reach (seeds {int(seed)}..{int(seed) + len(files) - 1}), the "
                 "generator of scripts/make_raw_data.py, and run through the same §2.3 chain; once the "
                 "files exist they are read instead.")
     trajectories = np.array([r.trajectory for r in reaches])
@@ -519,7 +522,7 @@ def decode_outcome(outcome, trajectories, ranks=None, *, rule: str = "rank_weigh
         Least distance of a passing point from its reference distance, m
         (capped at a quarter of the reference distance).
     duration, rate, timing
-        Passed to :func:`cpnet_lab.metrics.smooth_path`.
+        Passed to :func:`cpnet_lab.planning.metrics.smooth_path`.
 
     Returns
     -------
@@ -646,7 +649,7 @@ class PlanStudy:
         The straight minimum-jerk reach to the decoded target in the same time.
     paths : dict of str to SmoothPath
         Every recording (by name, its own duration), ``"optimum"``, ``"knn"`` and
-        ``"minimum jerk"`` — the input of :func:`cpnet_lab.metrics.metrics_table`.
+        ``"minimum jerk"`` — the input of :func:`cpnet_lab.planning.metrics.metrics_table`.
     k : int
     """
 
@@ -845,7 +848,7 @@ def map_to_robot(path: SmoothPath, dh_table: DHTable = KR210, scale: float = 2.0
     path : SmoothPath
         Wrist path (m, D0-relative, Kinect axes).
     dh_table : DHTable, optional
-        The robot (default :data:`~cpnet_lab.kinematics.KR210`).
+        The robot (default :data:`~cpnet_lab.arm.kinematics.KR210`).
     scale : float, optional
         Positive scale factor of the human path.
     home : array_like, shape (nq,), optional
@@ -950,16 +953,16 @@ def replay(path, dh_table: DHTable | None = None, q0=None, rotation=ARM_FROM_KIN
     path : RobotPath or SmoothPath
         A :class:`RobotPath` is replayed in full pose on its robot; a
         :class:`SmoothPath` (D0-relative wrist path) by wrist position on the
-        human arm (placed by :func:`cpnet_lab.metrics.to_arm_frame`).
+        human arm (placed by :func:`cpnet_lab.planning.metrics.to_arm_frame`).
     dh_table : DHTable, optional
-        For a SmoothPath: the arm, default :data:`~cpnet_lab.kinematics.HUMAN_ARM`.
+        For a SmoothPath: the arm, default :data:`~cpnet_lab.arm.kinematics.HUMAN_ARM`.
     q0 : array_like, shape (nq,), optional
         Start configuration (default the RobotPath's ``home``; for the arm,
         the rest pose q = 0 — the hanging arm whose wrist is D0).
     rotation : array_like, shape (3, 3), optional
-        For a SmoothPath, see :func:`cpnet_lab.metrics.to_arm_frame`.
+        For a SmoothPath, see :func:`cpnet_lab.planning.metrics.to_arm_frame`.
     **ik_options
-        Passed to :func:`cpnet_lab.kinematics.solve_ik`.  ``restarts``
+        Passed to :func:`cpnet_lab.arm.kinematics.solve_ik`.  ``restarts``
         defaults to 0 here: a random restart may land on another IK branch,
         and a joint trajectory that jumps between 1 ms samples is no control
         order; a waypoint the warm-started solve misses is reported in
@@ -1124,7 +1127,7 @@ def plot_metrics(table, columns=("dimensionless_jerk", "peak_to_mean_speed", "pa
     matplotlib.figure.Figure
     """
     import matplotlib.pyplot as plt
-    from .metrics import MINIMUM_JERK_DIMENSIONLESS_JERK, MINIMUM_JERK_PEAK_TO_MEAN
+    from cpnet_lab.planning.metrics import MINIMUM_JERK_DIMENSIONLESS_JERK, MINIMUM_JERK_PEAK_TO_MEAN
 
     columns = [c for c in columns if c in table.columns]
     if not columns:

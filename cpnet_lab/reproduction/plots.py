@@ -1,6 +1,6 @@
 """Tables and figures of notebooks 04 and 05: Alg. 2 and Alg. 3 shown step by step.
 
-Everything here *presents* what :mod:`cpnet_lab.learning` computes; the only
+Everything here *presents* what :mod:`cpnet_lab.learning.core` computes; the only
 counting done again is the per-comparison breakdown of one quantity
 (:func:`comparisons_frame`, :func:`alg3_contributions`), which the notebooks
 add up and compare with the package's counts.
@@ -11,14 +11,14 @@ add up and compare with the package's counts.
 * Fig. 6: :func:`plot_cpnet`;
 * the alpha1 x alpha2 map of learned structures: :func:`phase_map`,
   :func:`plot_alpha_phase_map`;
-* every reading of :class:`cpnet_lab.learning.LearningOptions` and what it
+* every reading of :class:`cpnet_lab.learning.core.LearningOptions` and what it
   changes: :func:`options_table`;
 * Alg. 3 step by step, Table 2 against the paper, the forward sweep and the
   literal rule against the pairwise vote: :func:`alg3_steps`,
   :func:`alg3_contributions`, :func:`table2_comparison`, :func:`plot_table2`,
   :func:`sweep_steps`, :func:`rule_comparison`.
 
-The paper's Fig. 6 and Table 2 come from :mod:`cpnet_lab.dataset`
+The paper's Fig. 6 and Table 2 come from :mod:`cpnet_lab.reproduction.dataset`
 (``FIG6_PARENTS``, ``TABLE2_ROWS``) so the comparisons follow the data.
 """
 
@@ -29,13 +29,13 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from . import dataset
-from .cpnet_draw import condition_text
-from .errors import LearningError
-from .learning import (EvidenceCounts, Learned, LearningOptions, Structure, alpha_phase_map,
+from cpnet_lab.reproduction import dataset
+from cpnet_lab.cpnet.draw import condition_text
+from cpnet_lab.errors import LearningError
+from cpnet_lab.learning.core import (EvidenceCounts, Learned, LearningOptions, Structure, alpha_phase_map,
                        build_cpnet, conditional_evidence, conditional_subset, g1, g2, g3, learn,
                        unconditional_evidence, value_pair_subset)
-from .preferences import PreferenceDatabase, outcome_string
+from cpnet_lab.learning.preferences import PreferenceDatabase, outcome_string
 
 __all__ = [
     "PHASE_CLASSES",
@@ -100,7 +100,7 @@ def structure_class(parents: Mapping[str, Sequence[str]],
     parents : mapping
         ``{attribute: [parents]}``.
     target : mapping, optional
-        The reference structure, default :data:`cpnet_lab.dataset.FIG6_PARENTS`.
+        The reference structure, default :data:`cpnet_lab.reproduction.dataset.FIG6_PARENTS`.
 
     Returns
     -------
@@ -182,7 +182,7 @@ def definitions_table(db: PreferenceDatabase, attribute: str, condition: str, al
     alpha1, alpha2 : float
         Thresholds in [0, 1].
     options, **overrides
-        :class:`cpnet_lab.learning.LearningOptions`; ``pair_reading`` and
+        :class:`cpnet_lab.learning.core.LearningOptions`; ``pair_reading`` and
         ``strict`` matter here.
 
     Returns
@@ -190,13 +190,13 @@ def definitions_table(db: PreferenceDatabase, attribute: str, condition: str, al
     pandas.DataFrame
         Index: the quantity (``"|O_Pm|"``, ``"E(Pm)"``, ``"comparable"``, ...,
         ``"g3"``); columns ``definition`` (where in §3), ``loops`` (the
-        literal functions of :mod:`cpnet_lab.learning`) and ``counts``
-        (:class:`cpnet_lab.learning.EvidenceCounts` and
-        :func:`cpnet_lab.learning.learn_structure`).  The first value pair of
+        literal functions of :mod:`cpnet_lab.learning.core`) and ``counts``
+        (:class:`cpnet_lab.learning.core.EvidenceCounts` and
+        :func:`cpnet_lab.learning.core.learn_structure`).  The first value pair of
         the reading, ``(0, 1)``, is shown.
     """
     import pandas as pd
-    from .learning import learn_structure
+    from cpnet_lab.learning.core import learn_structure
 
     opts = _with_overrides(options, overrides)
     reading, strict = opts.pair_reading, opts.strict
@@ -253,7 +253,7 @@ def plot_g3_heatmap(structure: Structure, ax=None, annotate: bool = True):
 
     Parameters
     ----------
-    structure : cpnet_lab.learning.Structure
+    structure : cpnet_lab.learning.core.Structure
         ``structure.g3[m, n] = g3(Pm, Pn)``: rows Pm (the attribute whose
         preference varies), columns Pn (the condition).
     ax : matplotlib.axes.Axes, optional
@@ -316,7 +316,7 @@ def plot_cpnet(learned: Learned, title: str | None = None, max_rows: int = 8):
 
     Parameters
     ----------
-    learned : cpnet_lab.learning.Learned
+    learned : cpnet_lab.learning.core.Learned
     title : str, optional
         Default: the thresholds and the optimum.
     max_rows : int
@@ -347,7 +347,7 @@ class PhaseMap:
     codes : numpy.ndarray of int, shape (A, B)
         Index into ``labels``.
     labels : list of str
-        :func:`cpnet_lab.learning.structure_label` of each structure.
+        :func:`cpnet_lab.learning.core.structure_label` of each structure.
     classes : numpy.ndarray of int, shape (A, B)
         Index into :data:`PHASE_CLASSES`.
     n_edges : numpy.ndarray of int, shape (A, B)
@@ -423,7 +423,7 @@ def phase_map(source, alpha1_grid: Sequence[float], alpha2_grid: Sequence[float]
     -------
     PhaseMap
     """
-    from .learning import learn_structure
+    from cpnet_lab.learning.core import learn_structure
 
     opts = _with_overrides(options, overrides)
     if not isinstance(source, EvidenceCounts):
@@ -500,7 +500,7 @@ def options_table(db: PreferenceDatabase, alpha1: float, alpha2: float):
         in ``errata.table("learning")``), ``structure`` (a
         :data:`PHASE_CLASSES` name), ``edges``, ``optimum`` and
         ``reproduces`` (exactly Fig. 6's edges, Table 2's printed rows and
-        the optimum :data:`cpnet_lab.dataset.PAPER_OPTIMUM`); an option
+        the optimum :data:`cpnet_lab.reproduction.dataset.PAPER_OPTIMUM`); an option
         that raises (e.g. ``cycles="error"`` on a cycle) shows the error.
     """
     import pandas as pd
@@ -556,7 +556,7 @@ def alg3_contributions(db: PreferenceDatabase, variable: str, condition: Mapping
         ``Pi: worse``, ``better matches``, ``worse matches`` and the 0/1
         contributions ``Sum(Pi=0|T_g)``, ``Sum(Pi=1|T_g)``, ``Sum(Pi=0|T_b)``,
         ``Sum(Pi=1|T_b)``; ``frame.sum()`` of the last four are the counts
-        ``g0, g1, b0, b1`` of :class:`cpnet_lab.learning.CPTRow`.
+        ``g0, g1, b0, b1`` of :class:`cpnet_lab.learning.core.CPTRow`.
     """
     import pandas as pd
 
@@ -588,7 +588,7 @@ def alg3_steps(learned: Learned):
 
     Parameters
     ----------
-    learned : cpnet_lab.learning.Learned
+    learned : cpnet_lab.learning.core.Learned
 
     Returns
     -------
@@ -626,7 +626,7 @@ def flagged_rows(learned: Learned):
 
     Parameters
     ----------
-    learned : cpnet_lab.learning.Learned
+    learned : cpnet_lab.learning.core.Learned
 
     Returns
     -------
@@ -647,7 +647,7 @@ def sweep_steps(learned: Learned):
 
     Parameters
     ----------
-    learned : cpnet_lab.learning.Learned
+    learned : cpnet_lab.learning.core.Learned
 
     Returns
     -------
@@ -689,9 +689,9 @@ def table2_comparison(learned: Learned, paper_rows: Sequence | None = None):
 
     Parameters
     ----------
-    learned : cpnet_lab.learning.Learned
+    learned : cpnet_lab.learning.core.Learned
     paper_rows : sequence of (variable, condition, preferred), optional
-        Default :data:`cpnet_lab.dataset.TABLE2_ROWS`.
+        Default :data:`cpnet_lab.reproduction.dataset.TABLE2_ROWS`.
 
     Returns
     -------

@@ -1,0 +1,28 @@
+"""Stage 5: the paper's published results, the reconstructed data set, the one data-source loader and ``reproduce_paper``."""
+
+from __future__ import annotations
+
+from cpnet_lab.reproduction import dataset
+from cpnet_lab.reproduction.dataset import (
+    TABLE1_OUTCOMES, TABLE1_PAIRS, FIG4, FIG6_PARENTS, TABLE2_ROWS, PAPER_OPTIMUM, OUTCOMES, NAMES,
+    SCORES, ALPHA1, ALPHA2, SEARCH_SEED, database, comfort, plausibility, Plausibility,
+    plausibility_score, optimum_rank, reproduction_window, SCORE_WEIGHTS, WINDOW_FULL_AREA,
+    SEARCH_SCORE, Check, check_reproduction, SearchResult, search_dataset,
+)
+from cpnet_lab.reproduction import pipeline
+from cpnet_lab.reproduction.pipeline import (
+    Reproduction, reproduce_paper, load_raw_database,
+)
+from cpnet_lab.reproduction import plots
+from cpnet_lab.reproduction.plots import (
+    PHASE_CLASSES, OPTION_CHOICES, structure_class, comparisons_frame, definitions_table,
+    plot_g3_heatmap, plot_cpnet, PhaseMap, phase_map, plot_alpha_phase_map, options_table,
+    alg3_contributions, alg3_steps, flagged_rows, sweep_steps, table2_comparison, plot_table2,
+    rule_comparison,
+)
+from cpnet_lab.reproduction import explorer
+from cpnet_lab.reproduction.explorer import (
+    Rendering, render, AlphaExplorer, alpha_explorer,
+)
+
+__all__ = ['dataset', 'pipeline', 'plots', 'explorer', 'TABLE1_OUTCOMES', 'TABLE1_PAIRS', 'FIG4', 'FIG6_PARENTS', 'TABLE2_ROWS', 'PAPER_OPTIMUM', 'OUTCOMES', 'NAMES', 'SCORES', 'ALPHA1', 'ALPHA2', 'SEARCH_SEED', 'database', 'comfort', 'plausibility', 'Plausibility', 'plausibility_score', 'optimum_rank', 'reproduction_window', 'SCORE_WEIGHTS', 'WINDOW_FULL_AREA', 'SEARCH_SCORE', 'Check', 'check_reproduction', 'SearchResult', 'search_dataset', 'Reproduction', 'reproduce_paper', 'load_raw_database', 'PHASE_CLASSES', 'OPTION_CHOICES', 'structure_class', 'comparisons_frame', 'definitions_table', 'plot_g3_heatmap', 'plot_cpnet', 'PhaseMap', 'phase_map', 'plot_alpha_phase_map', 'options_table', 'alg3_contributions', 'alg3_steps', 'flagged_rows', 'sweep_steps', 'table2_comparison', 'plot_table2', 'rule_comparison', 'Rendering', 'render', 'AlphaExplorer', 'alpha_explorer']
