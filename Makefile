@@ -30,7 +30,7 @@ $(STAMP): environment.txt pyproject.toml
 test: unit notebooks
 
 unit: $(STAMP)
-	$(BIN)/python -m pytest tests
+	$(BIN)/python -m pytest tests cpnet_lab
 
 notebooks: $(STAMP)
 	$(BIN)/python -m pytest --nbmake --nbmake-timeout=1200 $(NOTEBOOKS)

@@ -3,9 +3,6 @@
 import numpy as np
 import pandas as pd
 import pytest
-import matplotlib
-
-matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 from cpnet_lab import errata

@@ -216,8 +216,6 @@ def _label_screen_positions(ax):
 
 
 def test_arm_and_frame_labels_do_not_overlap_and_axes_are_explained():
-    import matplotlib
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from cpnet_lab.arm.drawing import draw_arm, draw_dh_frames, new_3d_axes
 
@@ -244,8 +242,6 @@ def test_arm_and_frame_labels_do_not_overlap_and_axes_are_explained():
 
 
 def test_drawing_input_errors_are_named():
-    import matplotlib
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from cpnet_lab.arm.drawing import draw_arm, draw_workspace, new_3d_axes, set_equal_aspect
     from cpnet_lab.errors import InputError

@@ -1,8 +1,5 @@
 """Tables and figures of notebooks 04 and 05 (learning_plots)."""
 
-import matplotlib
-
-matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 import numpy as np

@@ -230,8 +230,6 @@ def test_unreachable_robot_path_reports_per_waypoint(recordings):
 
 
 def test_figures_render_and_export(recordings, tmp_path, monkeypatch):
-    import matplotlib
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from cpnet_lab import figures
     from cpnet_lab.planning.core import plot_fig7, plot_joint_trajectories, plot_metrics, replay_animation
@@ -392,8 +390,6 @@ def test_straight_reach_code_for_any_target():
 
 
 def test_tracking_error_plot(recordings):
-    import matplotlib
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     decoded = decode_outcome("000001111", recordings[0], recordings[1], rate=100.0)
@@ -462,8 +458,6 @@ def test_velocity_ratio_is_nan_without_finite_limits(recordings):
 
 
 def test_metrics_plot_gives_each_highlight_its_own_colour_and_a_legend(recordings):
-    import matplotlib
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.colors import to_hex
     from cpnet_lab.planning.core import plot_metrics
@@ -478,8 +472,6 @@ def test_metrics_plot_gives_each_highlight_its_own_colour_and_a_legend(recording
 
 
 def test_fig7_z_label_upright_and_ticks_thinned(recordings):
-    import matplotlib
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from cpnet_lab.planning.core import plot_fig7
 

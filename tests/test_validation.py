@@ -318,7 +318,6 @@ def test_leave_one_out_and_bootstrap_on_a_small_scored_set():
 def test_plots_return_figures():
     import matplotlib
 
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     frame = v.learning_curve([10, 40], n_nets=2, n_variables=5, design="swap", learners=("consistency",),

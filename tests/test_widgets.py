@@ -1,8 +1,5 @@
 """The alpha explorer: the pure render function and the headless sliders."""
 
-import matplotlib
-
-matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 import pytest

@@ -9,6 +9,8 @@ from cpnet_lab.reproduction.dataset import (
     plausibility_score, optimum_rank, reproduction_window, SCORE_WEIGHTS, WINDOW_FULL_AREA,
     SEARCH_SCORE, Check, check_reproduction, SearchResult, search_dataset,
 )
+from cpnet_lab.reproduction import sources
+from cpnet_lab.reproduction.sources import RECORDED_SOURCES, SIMULATED_SEED, RecordedSet, recorded_trajectories
 from cpnet_lab.reproduction import pipeline
 from cpnet_lab.reproduction.pipeline import (
     Reproduction, reproduce_paper, load_raw_database,
@@ -25,4 +27,4 @@ from cpnet_lab.reproduction.explorer import (
     Rendering, render, AlphaExplorer, alpha_explorer,
 )
 
-__all__ = ['dataset', 'pipeline', 'plots', 'explorer', 'TABLE1_OUTCOMES', 'TABLE1_PAIRS', 'FIG4', 'FIG6_PARENTS', 'TABLE2_ROWS', 'PAPER_OPTIMUM', 'OUTCOMES', 'NAMES', 'SCORES', 'ALPHA1', 'ALPHA2', 'SEARCH_SEED', 'database', 'comfort', 'plausibility', 'Plausibility', 'plausibility_score', 'optimum_rank', 'reproduction_window', 'SCORE_WEIGHTS', 'WINDOW_FULL_AREA', 'SEARCH_SCORE', 'Check', 'check_reproduction', 'SearchResult', 'search_dataset', 'Reproduction', 'reproduce_paper', 'load_raw_database', 'PHASE_CLASSES', 'OPTION_CHOICES', 'structure_class', 'comparisons_frame', 'definitions_table', 'plot_g3_heatmap', 'plot_cpnet', 'PhaseMap', 'phase_map', 'plot_alpha_phase_map', 'options_table', 'alg3_contributions', 'alg3_steps', 'flagged_rows', 'sweep_steps', 'table2_comparison', 'plot_table2', 'rule_comparison', 'Rendering', 'render', 'AlphaExplorer', 'alpha_explorer']
+__all__ = ['dataset', 'sources', 'RECORDED_SOURCES', 'SIMULATED_SEED', 'RecordedSet', 'recorded_trajectories', 'pipeline', 'plots', 'explorer', 'TABLE1_OUTCOMES', 'TABLE1_PAIRS', 'FIG4', 'FIG6_PARENTS', 'TABLE2_ROWS', 'PAPER_OPTIMUM', 'OUTCOMES', 'NAMES', 'SCORES', 'ALPHA1', 'ALPHA2', 'SEARCH_SEED', 'database', 'comfort', 'plausibility', 'Plausibility', 'plausibility_score', 'optimum_rank', 'reproduction_window', 'SCORE_WEIGHTS', 'WINDOW_FULL_AREA', 'SEARCH_SCORE', 'Check', 'check_reproduction', 'SearchResult', 'search_dataset', 'Reproduction', 'reproduce_paper', 'load_raw_database', 'PHASE_CLASSES', 'OPTION_CHOICES', 'structure_class', 'comparisons_frame', 'definitions_table', 'plot_g3_heatmap', 'plot_cpnet', 'PhaseMap', 'phase_map', 'plot_alpha_phase_map', 'options_table', 'alg3_contributions', 'alg3_steps', 'flagged_rows', 'sweep_steps', 'table2_comparison', 'plot_table2', 'rule_comparison', 'Rendering', 'render', 'AlphaExplorer', 'alpha_explorer']
