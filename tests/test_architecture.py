@@ -1,0 +1,103 @@
+"""The folder tree is the architecture: stages, one-way data flow, module size, the front door."""
+
+from __future__ import annotations
+
+import ast
+import importlib
+import re
+from pathlib import Path
+
+import pytest
+
+import cpnet_lab
+
+PACKAGE = Path(cpnet_lab.__file__).parent
+SUPPORT = {"paths", "figures", "rng", "errors", "errata", "series", "notebook_conventions", "_checks",
+           "__main__"}
+MAX_LINES = 700
+
+
+def _modules():
+    return sorted(p for p in PACKAGE.rglob("*.py") if "__pycache__" not in p.parts)
+
+
+def _stage_of(path: Path) -> str | None:
+    parts = path.relative_to(PACKAGE).parts
+    return parts[0] if len(parts) > 1 else None
+
+
+def _imported_stages(path: Path) -> set[str]:
+    """Stages named by the absolute ``cpnet_lab.<stage>`` imports of one module (relative ones too)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    names = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                package = path.relative_to(PACKAGE).parts[:-1]
+                base = package[:len(package) - node.level + 1] if node.level > 1 else package
+                module = ".".join(("cpnet_lab", *base, *([node.module] if node.module else [])))
+            else:
+                module = node.module or ""
+            names.add(module)
+            if module == "cpnet_lab":
+                names.update(f"cpnet_lab.{alias.name}" for alias in node.names)
+    return {name.split(".")[1] for name in names
+            if name.startswith("cpnet_lab.") and name.split(".")[1] in cpnet_lab.STAGES}
+
+
+def test_every_subpackage_is_a_stage_and_every_stage_exists():
+    subpackages = {p.name for p in PACKAGE.iterdir() if (p / "__init__.py").is_file()}
+    assert subpackages == set(cpnet_lab.STAGES)
+    assert len(cpnet_lab.STAGES) >= 5
+    top_level = {p.stem for p in PACKAGE.glob("*.py")} - {"__init__"}
+    assert top_level <= SUPPORT, f"top-level modules outside the support layer: {top_level - SUPPORT}"
+
+
+@pytest.mark.parametrize("path", _modules(), ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_data_flow_one_way(path):
+    """A stage imports only itself and earlier stages; the support layer imports no stage at module level."""
+    stage = _stage_of(path)
+    imported = _imported_stages(path)
+    if stage is None:
+        # The support layer may reach stages only lazily (the front door, errata, the CLI).
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        top = {node.module for node in tree.body if isinstance(node, ast.ImportFrom) and node.module}
+        assert not {m.split(".")[1] for m in top if m.startswith("cpnet_lab.")} & set(cpnet_lab.STAGES), path
+        return
+    order = cpnet_lab.STAGES.index(stage)
+    later = {s for s in imported if cpnet_lab.STAGES.index(s) > order}
+    assert not later, f"{path.relative_to(PACKAGE)} (stage {stage}) imports later stages {sorted(later)}"
+
+
+@pytest.mark.parametrize("path", _modules(), ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_no_module_over_the_size_limit(path):
+    lines = path.read_text(encoding="utf-8").count("\n")
+    assert lines <= MAX_LINES, f"{path.relative_to(PACKAGE)} has {lines} lines (limit {MAX_LINES})"
+
+
+@pytest.mark.parametrize("name", cpnet_lab.__all__)
+def test_front_door_names_resolve(name):
+    assert getattr(cpnet_lab, name) is not None
+    assert name in dir(cpnet_lab)
+
+
+@pytest.mark.parametrize("stage", cpnet_lab.STAGES)
+def test_stage_all_is_importable(stage):
+    module = importlib.import_module(f"cpnet_lab.{stage}")
+    missing = [name for name in getattr(module, "__all__", ()) if not hasattr(module, name)]
+    assert not missing
+    assert module.__doc__, f"cpnet_lab.{stage} has no docstring saying what the stage is"
+
+
+def test_unknown_front_door_name_is_an_attribute_error():
+    with pytest.raises(AttributeError, match="no attribute 'nonexistent'"):
+        cpnet_lab.nonexistent  # noqa: B018
+
+
+def test_no_issue_numbers_in_api_docs():
+    pattern = re.compile(r"\bissues?\s+#?\d+", re.IGNORECASE)
+    offenders = {str(p.relative_to(PACKAGE)): pattern.findall(p.read_text(encoding="utf-8"))
+                 for p in _modules()}
+    assert not {k: v for k, v in offenders.items() if v}, "tracker references in the package"
