@@ -1,13 +1,14 @@
 """Definitions 1-5, Alg. 2 (loop oracle vs counts), Alg. 3, options and bad input."""
 
 import itertools
+from fractions import Fraction
 
 import numpy as np
 import pytest
 
-from cpnet_lab.learning import core as L
+from cpnet_lab import learning as L
 from cpnet_lab.errors import LearningError
-from cpnet_lab.learning.preferences import PreferenceDatabase
+from cpnet_lab.learning import PreferenceDatabase
 from cpnet_lab.rng import make_rng
 
 # A hand-worked database over A, B, C (see test_definitions_by_hand).
@@ -27,26 +28,40 @@ def random_db(rng, n_attributes=5, n_outcomes=7):
 
 def test_definitions_by_hand():
     assert L.value_pair_subset(HAND, "A") == [0, 1, 2]
-    assert L.unconditional_evidence(HAND, "A") == 0.75
+    assert L.unconditional_evidence(HAND, "A") == Fraction(3, 4)
     assert L.conditional_subset(HAND, "A", (0, 1), "B", 0) == [0, 2]
-    assert L.conditional_evidence(HAND, "A", (0, 1), "B", 0) == pytest.approx(2 / 3)
-    assert L.conditional_evidence(HAND, "A", (0, 1), "B", 1) == pytest.approx(1 / 3)
-    assert L.g1(HAND, "A", (0, 1), "B", 0) == 0.5       # one win each way
-    assert L.g1(HAND, "A", (0, 1), "B", 1) == 1.0
-    # alpha2 = 0.5: only B = 0 is a factor, g3 = 0.5, not > 0.5: no edge B -> A
-    assert L.g3(HAND, "A", "B", 0.0, 0.5) == 0.5
+    assert L.conditional_evidence(HAND, "A", (0, 1), "B", 0) == Fraction(2, 3)
+    assert L.conditional_evidence(HAND, "A", (0, 1), "B", 1) == Fraction(1, 3)
+    assert L.g1(HAND, "A", (0, 1), "B", 0) == Fraction(1, 2)       # one win each way
+    assert L.g1(HAND, "A", (0, 1), "B", 1) == 1
+    # alpha2 = 0.5: only B = 0 is a factor, g3 = 1/2, not > 1/2: no edge B -> A
+    assert L.g3(HAND, "A", "B", 0.0, 0.5) == Fraction(1, 2)
     assert ("B", "A") not in L.learn_structure_loop(HAND, 0.0, 0.5).edges
     # alpha2 = 0.3: both values are factors, g3 = 1: edge B -> A
-    assert L.g3(HAND, "A", "B", 0.0, 0.3) == 1.0
+    assert L.g3(HAND, "A", "B", 0.0, 0.3) == 1
     assert ("B", "A") in L.learn_structure_loop(HAND, 0.0, 0.3).edges
     # C splits 1/2 : 1/2 -> no factor at alpha2 = 0.5 strictly, both factors non-strictly
-    assert np.isnan(L.g3(HAND, "A", "C", 0.0, 0.5))
-    assert L.g3(HAND, "A", "C", 0.0, 0.5, strict=False) == 1.0
+    assert L.g3(HAND, "A", "C", 0.0, 0.5) is None
+    assert L.g3(HAND, "A", "C", 0.0, 0.5, strict=False) == 1
     # the ordered reading makes g1 trivially 1
-    assert L.g1(HAND, "A", (0, 1), "B", 0, reading="ordered") == 1.0
-    # alpha1: A is comparable iff 0.75 > alpha1
-    assert np.isnan(L.g3(HAND, "A", "B", 0.75, 0.3))
-    assert L.g3(HAND, "A", "B", 0.75, 0.3, strict=False) == 1.0
+    assert L.g1(HAND, "A", (0, 1), "B", 0, reading="ordered") == 1
+    # alpha1: A is comparable iff 3/4 > alpha1
+    assert L.g3(HAND, "A", "B", 0.75, 0.3) is None
+    assert L.g3(HAND, "A", "B", 0.75, 0.3, strict=False) == 1
+    # B differs only in the last comparison, where C differs too: E(C=b | B) is undefined
+    assert L.conditional_evidence(HAND, "B", (0, 1), "C", 0) is None
+    assert L.g1(HAND, "B", (0, 1), "C", 0) is None
+    assert L.conditional_evidence(HAND, "C", (0, 1), "A", 0) == 0       # defined, empty share
+
+
+def _same_structure(slow, fast):
+    np.testing.assert_array_equal(slow.g3_exact, fast.g3_exact)
+    np.testing.assert_array_equal(np.isnan(slow.g3), np.isnan(fast.g3))
+    np.testing.assert_array_equal(slow.factor, fast.factor)
+    np.testing.assert_array_equal(slow.comparable, fast.comparable)
+    assert slow.candidates == fast.candidates
+    assert slow.edges == fast.edges
+    assert slow.dropped == fast.dropped
 
 
 OPTION_SETS = [
@@ -69,12 +84,7 @@ def test_counts_match_the_loop_oracle(overrides):
                                tuple(rng.random(2))]:
             slow = L.learn_structure_loop(db, alpha1, alpha2, **overrides)
             fast = L.learn_structure(counts, alpha1, alpha2, **overrides)
-            np.testing.assert_array_equal(np.isnan(slow.g3), np.isnan(fast.g3))
-            np.testing.assert_allclose(np.nan_to_num(slow.g3), np.nan_to_num(fast.g3), atol=1e-12)
-            np.testing.assert_array_equal(slow.factor, fast.factor)
-            np.testing.assert_array_equal(slow.comparable, fast.comparable)
-            assert slow.edges == fast.edges
-            assert slow.dropped == fast.dropped
+            _same_structure(slow, fast)
 
 
 def test_edges_are_acyclic_and_above_threshold():
@@ -99,9 +109,9 @@ def test_two_cycle_is_broken_by_the_tie_break():
     db = PreferenceDatabase.from_pairs(
         [("00", "10"), ("01", "11"), ("00", "01"), ("11", "10")], attributes=("A", "B"))
     s = L.learn_structure_loop(db, 0.0, 0.0)
-    assert s.g3[0, 1] == s.g3[1, 0] == 1.0
+    assert s.g3_exact[0, 1] == s.g3_exact[1, 0] == 1
     assert s.edges == [("B", "A")]
-    assert s.dropped == [{"parent": "A", "child": "B", "g3": 1.0, "cycle": ["B", "A", "B"]}]
+    assert s.dropped == [{"parent": "A", "child": "B", "g3": 1, "cycle": ["B", "A", "B"]}]
     r = L.learn_structure(db, 0.0, 0.0, tie_break="reverse_attribute_order")
     assert r.edges == [("A", "B")]
     with pytest.raises(LearningError, match="closes the cycle"):
@@ -120,16 +130,16 @@ def loop_literal_cpt(db, variable, parents, assignment, condition="own"):
     """Alg. 3's Sums as plain loops."""
     i = db.index_of(variable)
     idx = [db.index_of(p) for p in parents]
-    sums = {"g0": 0, "g1": 0, "b0": 0, "b1": 0}
+    sums = {"sum_g0": 0, "sum_g1": 0, "sum_b0": 0, "sum_b1": 0}
     for b, w in zip(db.better, db.worse):
         gm = all(b[j] == v for j, v in zip(idx, assignment))
         bm = all(w[j] == v for j, v in zip(idx, assignment))
         if condition == "both":
             gm = bm = gm and bm
         if gm:
-            sums[f"g{b[i]}"] += 1
+            sums[f"sum_g{b[i]}"] += 1
         if bm:
-            sums[f"b{w[i]}"] += 1
+            sums[f"sum_b{w[i]}"] += 1
     return sums
 
 
@@ -145,7 +155,8 @@ def test_literal_cpt_matches_loops(condition):
             expected = loop_literal_cpt(db, row.variable, ps, [row.condition[p] for p in ps],
                                         condition)
             assert row.counts == expected
-            zero, one = expected["g0"] > expected["b1"], expected["g1"] > expected["b0"]
+            zero = expected["sum_g0"] > expected["sum_b1"]
+            one = expected["sum_g1"] > expected["sum_b0"]
             if zero and one:
                 assert row.status == "conflict" and row.preferred is None
             elif zero or one:
@@ -204,7 +215,8 @@ def test_learn_sweep_and_table2_marks_printed_rows():
             assert row.Preference.startswith(f"{name} = {value} ≻")
 
 
-@pytest.mark.parametrize("alpha", [-0.1, 1.5, float("nan"), "x", None, True])
+@pytest.mark.parametrize("alpha", [-0.1, 1.5, float("nan"), "x", "0.5", None, True,
+                                   np.bool_(False), Fraction(3, 2), 1j])
 def test_bad_alpha(alpha):
     with pytest.raises(LearningError, match="alpha1 must be a number in \\[0, 1\\]"):
         L.learn_structure(HAND, alpha, 0.5)

@@ -1,16 +1,30 @@
-"""Tables and figures of notebooks 04 and 05 (learning_plots)."""
+"""Tables and figures of notebooks 04 and 05: learning.explain, learning.plots, reproduction.compare."""
 
+
+from fractions import Fraction
 
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from cpnet_lab.reproduction import dataset
-from cpnet_lab.learning import core as learning
-from cpnet_lab.reproduction import plots as LP
+from cpnet_lab import learning
+from cpnet_lab import reproduction
 from cpnet_lab.errors import LearningError, PreferenceError
-from cpnet_lab.learning.preferences import PreferenceDatabase
+from cpnet_lab.learning import PreferenceDatabase
+from cpnet_lab.reproduction import compare, dataset
+from cpnet_lab.reproduction import plots as old_path
+
+
+class LP:
+    """The functions under test, each from its home module (learning or reproduction.compare)."""
+
+    def __getattr__(self, name):
+        return getattr(learning if hasattr(learning, name) and name in learning.__all__ else compare,
+                       name)
+
+
+LP = LP()
 
 HAND = PreferenceDatabase.from_pairs(
     [("001", "101"), ("010", "111"), ("100", "000"), ("111", "100")], attributes=("A", "B", "C"))
@@ -68,19 +82,19 @@ def test_definitions_table_loops_equal_counts(db, options):
     table = LP.definitions_table(db, "P6", "P7", 0.4, 0.7, **options)
     for quantity, row in table.iterrows():
         a, b = row["loops"], row["counts"]
-        if isinstance(a, float) and np.isnan(a):
-            assert np.isnan(b), quantity
+        if a is None or (isinstance(a, float) and np.isnan(a)):   # undefined (pandas: NaN)
+            assert b is None or np.isnan(b), quantity
         else:
-            assert a == pytest.approx(b), quantity
+            assert a == b and type(a) is type(b), quantity    # exact: Fractions, ints, bools
 
 
 def test_definitions_table_hand_values():
     table = LP.definitions_table(HAND, "A", "B", 0.0, 0.3)
     assert table.loc["|O_A|", "loops"] == 3
-    assert table.loc["E(A)", "loops"] == 0.75
-    assert table.loc["E(B=0 | A)", "loops"] == pytest.approx(2 / 3)
-    assert table.loc["g1 on E_B=0", "loops"] == 0.5
-    assert table.loc["g3(A, B)", "loops"] == 1.0
+    assert table.loc["E(A)", "loops"] == Fraction(3, 4)
+    assert table.loc["E(B=0 | A)", "loops"] == Fraction(2, 3)
+    assert table.loc["g1 on E_B=0", "loops"] == Fraction(1, 2)
+    assert table.loc["g3(A, B)", "loops"] == 1
     with pytest.raises(LearningError, match="differ"):
         LP.definitions_table(HAND, "A", "A", 0.0, 0.3)
     with pytest.raises(LearningError, match="bogus"):
@@ -157,8 +171,7 @@ def test_alg3_contributions_add_up_to_the_package_counts(db, condition):
     for row in learned.cpt.rows:
         frame = LP.alg3_contributions(db, row.variable, row.condition, condition)
         sums = frame[["Sum(Pi=0|T_g)", "Sum(Pi=1|T_g)", "Sum(Pi=0|T_b)", "Sum(Pi=1|T_b)"]].sum()
-        assert tuple(int(v) for v in sums) == (row.counts["g0"], row.counts["g1"],
-                                               row.counts["b0"], row.counts["b1"])
+        assert tuple(int(v) for v in sums) == tuple(row.counts[k] for k in learning.SUM_KEYS)
     with pytest.raises(LearningError):
         LP.alg3_contributions(db, "P6", {}, "neither")
 
@@ -168,7 +181,8 @@ def test_alg3_steps(learned):
     assert len(steps) == len(learned.cpt.rows)
     ok = steps[steps.status == "ok"]
     assert (ok["0 ≻ 1 test"] != ok["1 ≻ 0 test"]).all()
-    assert (steps[steps.status != "ok"]["Preference"] == "(flagged)").all()
+    flagged = steps[steps.status != "ok"]
+    assert (flagged["Preference"] == "(" + flagged["status"] + ")").all()
     assert int(steps["printed"].sum()) == 9
     vote = LP.alg3_steps(learning.learn(dataset.database(), dataset.ALPHA1, dataset.ALPHA2, cpt_rule="pairwise_vote"))
     assert {"wins0", "wins1"} <= set(vote.columns)
@@ -217,7 +231,7 @@ def test_flagged_rows(learned, db):
     flagged = LP.flagged_rows(learned)
     assert len(flagged) == len(learned.cpt.flagged()) > 0
     assert set(flagged["status"]) <= {"tie", "conflict", "no evidence"}
-    assert {"g0", "g1", "b0", "b1"} <= set(flagged.columns)
+    assert set(learning.SUM_KEYS) <= set(flagged.columns)
     decided = learning.learn(db, 0.99, 0.99)        # no edge: every root row has evidence
     assert LP.flagged_rows(decided).empty == (not decided.cpt.flagged())
 
@@ -232,3 +246,53 @@ def test_phase_map_with_options_and_lists(db):
     assert not phase.region("Fig. 6").any()
     with pytest.raises(LearningError, match="unknown"):
         LP.phase_map(db, [0.1], [0.1], nonsense=True)
+
+
+def test_old_module_paths_keep_every_name():
+    """Notebook 04, the explorer and the reproduction front door still import from the old paths."""
+    for name in old_path.__all__:
+        assert getattr(old_path, name) is getattr(reproduction, name) is getattr(LP, name), name
+    from cpnet_lab.learning import core
+    for name in core.__all__:
+        assert getattr(core, name) is getattr(learning, name), name
+
+
+def test_option_choices_are_derived_from_the_declaration():
+    from dataclasses import fields
+    assert [c[0] for c in LP.OPTION_CHOICES] == [f.name for f in fields(learning.LearningOptions)]
+    frame = learning.options_frame()
+    assert list(frame.index) == [c[0] for c in LP.OPTION_CHOICES]
+    assert list(frame["erratum"]) == [c[2] for c in LP.OPTION_CHOICES]
+    for name, shown, _ in LP.OPTION_CHOICES:
+        assert getattr(learning.LearningOptions(), name) == shown[0]      # the default comes first
+        assert f"{name} : " in learning.LearningOptions.__doc__
+
+
+def test_majority_rule_cases_on_the_reconstructed_set(db, learned):
+    cases = LP.majority_rule_cases(db, learned)
+    for _, case in cases.iterrows():
+        row = learned.cpt.lookup(case.Variable, {} if case.Condition == "/" else
+                                 dict((p, int(v)) for p, v in
+                                      (c.split(" = ") for c in case.Condition.split(" ∧ "))))
+        assert row.counts["sum_g0"] == row.counts["sum_b0"]
+        assert row.counts["sum_g1"] == row.counts["sum_b1"]
+        assert case.Preference == row.preference
+        # the literal verdict is the majority value; a tie only when the values are equally frequent
+        if row.counts["sum_g1"] != row.counts["sum_g0"]:
+            assert row.preferred == int(row.counts["sum_g1"] > row.counts["sum_g0"])
+    vote = learning.learn(db, dataset.ALPHA1, dataset.ALPHA2, cpt_rule="pairwise_vote")
+    with pytest.raises(LearningError, match="cpt_rule='literal'"):
+        LP.majority_rule_cases(db, vote)
+
+
+def test_majority_rule_cases_finds_a_constructed_case():
+    db = PreferenceDatabase.from_ranking(["110", "000", "010", "100", "011"])
+    learned = learning.learn(db, 1, 1)
+    cases = LP.majority_rule_cases(db, learned)
+    assert cases.Variable.tolist() == ["P2"]
+    assert cases.iloc[0][list(learning.SUM_KEYS)].tolist() == [4, 6, 4, 6]
+    assert cases.iloc[0].Preference == "P2 = 1 ≻ P2 = 0" and cases.iloc[0].vote == "(tie)"
+    # no other row of this database splits identically
+    other = [r for r in learned.cpt.rows if r.variable != "P2"]
+    assert all(r.counts["sum_g0"] != r.counts["sum_b0"] or r.counts["sum_g1"] != r.counts["sum_b1"]
+               for r in other)

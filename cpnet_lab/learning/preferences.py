@@ -22,6 +22,7 @@ read-only.
 
 from __future__ import annotations
 
+from numbers import Real
 from typing import Iterable, Mapping, Sequence
 
 import numpy as np
@@ -41,30 +42,6 @@ __all__ = [
 PASSING_POINTS = tuple(f"P{i}" for i in range(1, 10))
 
 _POLICIES = ("error", "drop")
-
-ERRATA = (
-    Erratum(
-        key="preferences-table1-pairs",
-        where="§2.3 Table 1 and §3 (preference database)",
-        kind="interpretation",
-        paper="Table 1 lists O_g = {T_g1, T_g2, T_g3} above O_b = {T_b1, T_b2, T_b3}; §3 reads "
-              "the rows as the comparisons T_gi > T_bi.",
-        ours="A database is a list of pairs (better, worse); Table 1 is shown as the first "
-             "rows of that list, row i of O_g paired with row i of O_b.",
-        why="§3: 'The relation <O_gi, O_bj> denotes the fact that the user prefers outcome T_gi to "
-            "T_bj', with the examples T_g1 > T_b1 and T_g2 > T_b2.",
-    ),
-    Erratum(
-        key="preferences-ranking-all-pairs",
-        where="§4 ('10 trajectories ... 45 comparisons')",
-        kind="interpretation",
-        paper="The 10 trajectories are arranged by score into a database of 45 comparisons.",
-        ours="from_ranking() makes every pair (i, j), i ranked above j, a comparison: "
-             "C(10, 2) = 45. from_scores() does the same but gives no pair for equal scores.",
-        why="45 = C(10, 2) is exactly the number of pairs of a strict ranking of 10 outcomes.",
-    ),
-)
-
 
 def outcome_string(outcome) -> str:
     """Return an outcome as a string of digits, e.g. ``"000001111"``.
@@ -111,7 +88,7 @@ def as_outcome(outcome, n_attributes: int | None = None, where: str = "outcome",
             raise PreferenceError(
                 f"{where}: attribute names {sorted(keys)} do not match the database's "
                 f"{list(attributes)}")
-        values = [outcome[a] for a in attributes]
+        values = _numeric_values([outcome[a] for a in attributes], where)
     elif isinstance(outcome, str):
         text = outcome.strip().replace(" ", "").replace(",", "")
         if text.startswith("[") and text.endswith("]"):
@@ -120,14 +97,7 @@ def as_outcome(outcome, n_attributes: int | None = None, where: str = "outcome",
             raise PreferenceError(f"{where}: {outcome!r} is not a string of 0/1 digits")
         values = [int(ch) for ch in text]
     else:
-        try:
-            values = np.asarray(outcome, dtype=float)
-        except (TypeError, ValueError) as exc:
-            raise PreferenceError(f"{where}: {outcome!r} is not a sequence of 0/1 values") from exc
-        if values.ndim != 1:
-            raise PreferenceError(f"{where}: expected a flat vector of 0/1 values, got shape "
-                                  f"{values.shape}")
-        values = list(values)
+        values = _numeric_values(outcome, where)
     array = np.asarray(values, dtype=float)
     if n_attributes is not None and array.shape[0] != n_attributes:
         raise PreferenceError(
@@ -141,6 +111,60 @@ def as_outcome(outcome, n_attributes: int | None = None, where: str = "outcome",
     result = array.astype(np.int8)
     result.setflags(write=False)
     return result
+
+
+def _numeric_values(outcome, where: str) -> np.ndarray:
+    """The values of a non-string outcome as a flat float array; booleans, strings and
+    other non-numbers are refused (not converted)."""
+    if isinstance(outcome, np.ndarray):
+        array = outcome
+    else:
+        try:
+            items = list(outcome)
+        except TypeError:
+            raise PreferenceError(f"{where}: {outcome!r} is not a sequence of 0/1 values") from None
+        for item in items:
+            if isinstance(item, (bool, np.bool_)) or not isinstance(item, (int, float, np.integer,
+                                                                           np.floating)):
+                kind = "bool" if isinstance(item, (bool, np.bool_)) else type(item).__name__
+                raise PreferenceError(f"{where}: value {item!r} ({kind}) is not 0 or 1; outcome "
+                                      f"values must be the integers 0 and 1")
+        array = np.asarray(items, dtype=float)
+    if array.dtype == bool or array.dtype.kind not in "iuf":
+        raise PreferenceError(f"{where}: values of dtype {array.dtype} are not 0/1 numbers "
+                              f"(booleans and strings are not converted)")
+    if array.ndim != 1:
+        raise PreferenceError(f"{where}: expected a flat vector of 0/1 values, got shape "
+                              f"{array.shape}")
+    return array
+
+
+def _as_list(items, where: str, what: str) -> list:
+    """``items`` as a list; PreferenceError naming ``where`` for None, a string or a non-iterable."""
+    if items is None or isinstance(items, (str, bytes)) or isinstance(items, Mapping):
+        raise PreferenceError(f"{where}: {what} must be a sequence, got {items!r}")
+    try:
+        return list(items)
+    except TypeError:
+        raise PreferenceError(f"{where}: {what} must be a sequence, got {items!r} of type "
+                              f"{type(items).__name__}") from None
+
+
+def _check_scores(scores, n: int, names) -> np.ndarray:
+    """Finite real scores, one per outcome; bools, strings and None are refused."""
+    scores = _as_list(scores, "from_scores", "scores")
+    if len(scores) != n:
+        raise PreferenceError(f"from_scores: {len(scores)} scores for {n} outcomes")
+    for i, score in enumerate(scores):
+        who = f" ({names[i]})" if names is not None else ""
+        if isinstance(score, (bool, np.bool_)) or not isinstance(score, (Real, np.integer,
+                                                                         np.floating)):
+            raise PreferenceError(f"from_scores: score {i}{who} is {score!r} of type "
+                                  f"{type(score).__name__}; scores must be real numbers")
+        if not np.isfinite(float(score)):
+            raise PreferenceError(f"from_scores: score {i}{who} is {float(score)}; scores must be "
+                                  f"finite")
+    return np.asarray([float(v) for v in scores], dtype=float)
 
 
 def _check_policy(name: str, value: str) -> str:
@@ -172,8 +196,15 @@ class PreferenceDatabase:
     ------
     PreferenceError
         Fewer than one pair, lists of different lengths, outcomes of different
-        lengths or with non-binary values, a self-pair ``a > a``, or duplicate
-        / contradictory pairs under the ``"error"`` policy.
+        lengths or with non-binary values (booleans and strings inside a
+        sequence are refused), a self-pair ``a > a``, or duplicate /
+        contradictory pairs under the ``"error"`` policy.
+
+    Notes
+    -----
+    Intransitive judgments (``a ≻ b``, ``b ≻ c``, ``c ≻ a``), which people
+    make, are accepted; :attr:`n_cyclic_triples`, :meth:`cyclic_triples`,
+    :meth:`summary` and the repr report them.
 
     Attributes
     ----------
@@ -188,8 +219,8 @@ class PreferenceDatabase:
                  duplicates: str = "error", contradictions: str = "error"):
         _check_policy("duplicates", duplicates)
         _check_policy("contradictions", contradictions)
-        better = list(better)
-        worse = list(worse)
+        better = _as_list(better, "PreferenceDatabase", "better")
+        worse = _as_list(worse, "PreferenceDatabase", "worse")
         if len(better) != len(worse):
             raise PreferenceError(
                 f"better has {len(better)} outcomes but worse has {len(worse)}")
@@ -262,12 +293,27 @@ class PreferenceDatabase:
         attributes : sequence of str, optional
             Attribute names, default ``P1..Pn``.
 
+        Returns
+        -------
+        PreferenceDatabase
+
         Raises
         ------
         PreferenceError
-            Fewer than two outcomes, or the same outcome twice in the ranking.
+            Not a sequence (e.g. None), fewer than two outcomes, or the same
+            outcome twice in the ranking.
+
+        Examples
+        --------
+        >>> db = PreferenceDatabase.from_ranking(["011", "001", "111"], names=["T1", "T2", "T3"])
+        >>> db.pairs(), db.labels
+        ([('011', '001'), ('011', '111'), ('001', '111')], (('T1', 'T2'), ('T1', 'T3'), ('T2', 'T3')))
+        >>> PreferenceDatabase.from_ranking(None)
+        Traceback (most recent call last):
+        ...
+        cpnet_lab.errors.PreferenceError: from_ranking: the ranking must be a sequence, got None
         """
-        outcomes = list(outcomes)
+        outcomes = _as_list(outcomes, "from_ranking", "the ranking")
         if len(outcomes) < 2:
             raise PreferenceError(f"a ranking needs at least two outcomes, got {len(outcomes)}")
         if names is not None:
@@ -308,20 +354,25 @@ class PreferenceDatabase:
         Raises
         ------
         PreferenceError
-            Lengths differ, a score is not finite, duplicate outcomes, or all
-            scores are equal (no pair at all).
+            Lengths differ, a score that is not a finite real number (strings,
+            None and booleans are refused), duplicate outcomes, or all scores
+            are equal (no pair at all).
+
+        Examples
+        --------
+        >>> PreferenceDatabase.from_scores(["011", "001", "111"], [2.5, 4, 2.5]).pairs()
+        [('001', '011'), ('001', '111')]
+        >>> PreferenceDatabase.from_scores(["011", "001"], [2.5, "4"])
+        Traceback (most recent call last):
+        ...
+        cpnet_lab.errors.PreferenceError: from_scores: score 1 is '4' of type str; scores must be real numbers
         """
-        outcomes = list(outcomes)
-        scores = np.asarray(list(scores), dtype=float)
-        if scores.shape != (len(outcomes),):
-            raise PreferenceError(f"{scores.size} scores for {len(outcomes)} outcomes")
-        if not np.all(np.isfinite(scores)):
-            i = int(np.flatnonzero(~np.isfinite(scores))[0])
-            raise PreferenceError(f"score {i} is {float(scores[i])}; scores must be finite")
+        outcomes = _as_list(outcomes, "from_scores", "outcomes")
         if names is not None:
-            names = [str(n) for n in names]
+            names = [str(n) for n in _as_list(names, "from_scores", "names")]
             if len(names) != len(outcomes):
                 raise PreferenceError(f"{len(names)} names for {len(outcomes)} scored outcomes")
+        scores = _check_scores(scores, len(outcomes), names)
         rows = _rows(outcomes, attributes, "scores")
         _no_duplicate_outcomes(rows, names, "scores")
         order = np.argsort(-scores, kind="stable")
@@ -341,7 +392,7 @@ class PreferenceDatabase:
     def from_pairs(cls, pairs: Iterable[tuple], attributes: Sequence[str] | None = None,
                    **policies) -> "PreferenceDatabase":
         """Explicit pairs ``(better, worse)``; see the class for ``policies``."""
-        pairs = list(pairs)
+        pairs = _as_list(pairs, "from_pairs", "pairs")
         for i, pair in enumerate(pairs):
             if not isinstance(pair, (tuple, list)) or len(pair) != 2:
                 raise PreferenceError(f"pair {i} is not a (better, worse) couple: {pair!r}")
@@ -406,9 +457,108 @@ class PreferenceDatabase:
             frame.insert(0, "Trajectory", [p[0] for p in self.labels] + [p[1] for p in self.labels])
         return frame
 
+    # ------------------------------------------------------------------ intransitivity
+    def _names(self) -> dict[str, str]:
+        """``{outcome digits: label}`` when the pairs are labelled, else digits for both."""
+        names = {o: o for o in self.outcomes()}
+        if self.labels is not None:
+            for (b, w), (nb, nw) in zip(self.pairs(), self.labels):
+                names[b], names[w] = nb, nw
+        return names
+
+    def _cycles(self) -> tuple[int, list]:
+        """(number of cyclic triples, all of them as canonical index triples up to 50)."""
+        cached = getattr(self, "_cycle_cache", None)
+        if cached is None:
+            from scipy import sparse
+
+            outcomes = self.outcomes()
+            index = {o: i for i, o in enumerate(outcomes)}
+            pairs = self.pairs()
+            rows = np.array([index[b] for b, _ in pairs], dtype=np.int64)
+            cols = np.array([index[w] for _, w in pairs], dtype=np.int64)
+            k = len(outcomes)
+            beats = sparse.csr_matrix((np.ones(len(pairs), dtype=np.int64), (rows, cols)),
+                                      shape=(k, k))
+            closing = (beats @ beats).multiply(beats.T).tocoo()     # (a, c): a > b > c and c > a
+            count = int(closing.sum()) // 3
+            successors = [set(beats.indices[beats.indptr[i]:beats.indptr[i + 1]]) for i in range(k)]
+            found: list[tuple[int, int, int]] = []
+            for a, c in sorted(zip(closing.row.tolist(), closing.col.tolist())):
+                for b in sorted(successors[a]):
+                    if c in successors[b]:
+                        triple = min((a, b, c), (b, c, a), (c, a, b))
+                        if triple not in found:
+                            found.append(triple)
+                if len(found) >= 50:
+                    break
+            cached = (count, [tuple(outcomes[i] for i in t) for t in sorted(found)])
+            self._cycle_cache = cached
+        return cached
+
+    @property
+    def n_cyclic_triples(self) -> int:
+        """Number of intransitive triples ``a ≻ b ≻ c ≻ a`` among the comparisons."""
+        return self._cycles()[0]
+
+    def cyclic_triples(self, limit: int = 3) -> list[tuple[str, str, str]]:
+        """Some intransitive triples ``(a, b, c)`` with ``a ≻ b``, ``b ≻ c`` and ``c ≻ a``.
+
+        People's pairwise judgments are sometimes intransitive; the database
+        accepts them and reports them here, in its :meth:`summary` and its repr.
+
+        Parameters
+        ----------
+        limit : int
+            At most this many (at most 50 are kept), each starting with the
+            outcome seen first, in order.
+
+        Returns
+        -------
+        list of (str, str, str)
+            Outcome labels when the pairs are labelled, else digit strings.
+
+        Examples
+        --------
+        >>> db = PreferenceDatabase.from_pairs([("01", "10"), ("10", "11"), ("11", "01"),
+        ...                                     ("00", "01")])
+        >>> db.n_cyclic_triples, db.cyclic_triples()
+        (1, [('01', '10', '11')])
+        """
+        if isinstance(limit, bool) or not isinstance(limit, (int, np.integer)) or limit < 0:
+            raise PreferenceError(f"limit must be a non-negative integer, got {limit!r}")
+        names = self._names()
+        return [tuple(names[o] for o in t) for t in self._cycles()[1][:int(limit)]]
+
+    def summary(self) -> str:
+        """A few lines: size, outcomes, attributes and the intransitive triples with examples.
+
+        Examples
+        --------
+        >>> print(PreferenceDatabase.from_ranking(["01", "00", "11"]).summary())
+        3 comparisons of 3 outcomes over 2 attributes P1..P2
+        transitive: no cyclic triple
+        """
+        count = self.n_cyclic_triples
+        lines = [f"{len(self)} comparisons of {len(self.outcomes())} outcomes over "
+                 f"{self.n_attributes} attributes {self.attributes[0]}..{self.attributes[-1]}"]
+        if count:
+            examples = "; ".join(" ≻ ".join((*t, t[0])) for t in self.cyclic_triples(3))
+            lines.append(f"intransitive: {count} cyclic triple{'s' if count > 1 else ''}, "
+                         f"e.g. {examples}")
+        else:
+            lines.append("transitive: no cyclic triple")
+        return "\n".join(lines)
+
     def __repr__(self) -> str:
+        count = self.n_cyclic_triples
+        cycles = ""
+        if count:
+            first = self.cyclic_triples(1)[0]
+            cycles = f", {count} cyclic triple{'s' if count > 1 else ''} (e.g. " \
+                     f"{' ≻ '.join((*first, first[0]))})"
         return (f"PreferenceDatabase({len(self)} pairs over {self.n_attributes} attributes "
-                f"{self.attributes[0]}..{self.attributes[-1]})")
+                f"{self.attributes[0]}..{self.attributes[-1]}{cycles})")
 
 
 def _rows(outcomes, attributes, where):
@@ -443,3 +593,27 @@ def _no_duplicate_outcomes(rows, names, where):
                 f"{where}: outcome {outcome_string(row)} appears twice, at positions {j} and {i}"
                 f"{who}")
         seen[key] = i
+
+
+ERRATA = (
+    Erratum(
+        key="preferences-table1-pairs",
+        where="§2.3 Table 1 and §3 (preference database)",
+        kind="interpretation",
+        paper="Table 1 lists O_g = {T_g1, T_g2, T_g3} above O_b = {T_b1, T_b2, T_b3}; §3 reads "
+              "the rows as the comparisons T_gi > T_bi.",
+        ours="A database is a list of pairs (better, worse); Table 1 is shown as the first "
+             "rows of that list, row i of O_g paired with row i of O_b.",
+        why="§3: 'The relation <O_gi, O_bj> denotes the fact that the user prefers outcome T_gi to "
+            "T_bj', with the examples T_g1 > T_b1 and T_g2 > T_b2.",
+    ),
+    Erratum(
+        key="preferences-ranking-all-pairs",
+        where="§4 ('10 trajectories ... 45 comparisons')",
+        kind="interpretation",
+        paper="The 10 trajectories are arranged by score into a database of 45 comparisons.",
+        ours="from_ranking() makes every pair (i, j), i ranked above j, a comparison: "
+             "C(10, 2) = 45. from_scores() does the same but gives no pair for equal scores.",
+        why="45 = C(10, 2) is exactly the number of pairs of a strict ranking of 10 outcomes.",
+    ),
+)

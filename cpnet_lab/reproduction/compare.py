@@ -1,0 +1,333 @@
+"""The learner's results against the paper's: Fig. 6 classes, the α phase map, the options, Table 2.
+
+These tables and figures need the published results of
+:mod:`cpnet_lab.reproduction.dataset` (``FIG6_PARENTS``, ``TABLE2_ROWS``,
+``PAPER_OPTIMUM``); the learner's own explanation tables are in
+:mod:`cpnet_lab.learning.explain` and its figures in :mod:`cpnet_lab.learning.plots`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from cpnet_lab.cpnet.draw import condition_text
+from cpnet_lab.errors import LearningError
+from cpnet_lab.learning import (OPTION_CHOICES, EvidenceCounts, Learned, LearningOptions,
+                                alpha_phase_map, edge_set, learn, learn_structure, resolve_options,
+                                row_preference)
+from cpnet_lab.learning.preferences import PreferenceDatabase
+from cpnet_lab.reproduction import dataset
+
+__all__ = [
+    "PHASE_CLASSES",
+    "OPTION_CHOICES",
+    "structure_class",
+    "PhaseMap",
+    "phase_map",
+    "plot_alpha_phase_map",
+    "options_table",
+    "table2_comparison",
+    "plot_table2",
+]
+
+#: Classes of a learned structure relative to Fig. 6, in the phase map's colour order.
+PHASE_CLASSES = ("Fig. 6", "Fig. 6 + extra edges", "part of Fig. 6", "no edge", "other")
+
+_PHASE_COLOURS = ("#2ca02c", "#98df8a", "#ffbb78", "#d9d9d9", "#9ecae1")
+
+
+def structure_class(parents: Mapping[str, Sequence[str]],
+                    target: Mapping[str, Sequence[str]] | None = None) -> str:
+    """How a learned structure relates to Fig. 6 (one of :data:`PHASE_CLASSES`).
+
+    Parameters
+    ----------
+    parents : mapping
+        ``{attribute: [parents]}``.
+    target : mapping, optional
+        The reference structure, default :data:`cpnet_lab.reproduction.dataset.FIG6_PARENTS`.
+
+    Returns
+    -------
+    str
+        ``"Fig. 6"`` (same edges), ``"Fig. 6 + extra edges"`` (a strict
+        superset), ``"part of Fig. 6"`` (a non-empty strict subset),
+        ``"no edge"`` or ``"other"``.
+    """
+    got = edge_set(parents)
+    want = edge_set(dataset.FIG6_PARENTS if target is None else target)
+    if got == want:
+        return PHASE_CLASSES[0]
+    if not got:
+        return PHASE_CLASSES[3]
+    if got > want:
+        return PHASE_CLASSES[1]
+    if got < want:
+        return PHASE_CLASSES[2]
+    return PHASE_CLASSES[4]
+
+
+
+@dataclass
+class PhaseMap:
+    """The structure Alg. 2 learns on an alpha1 x alpha2 grid.
+
+    Attributes
+    ----------
+    alpha1, alpha2 : numpy.ndarray, shapes (A,) and (B,)
+    codes : numpy.ndarray of int, shape (A, B)
+        Index into ``labels``.
+    labels : list of str
+        :func:`cpnet_lab.learning.structure_label` of each structure.
+    classes : numpy.ndarray of int, shape (A, B)
+        Index into :data:`PHASE_CLASSES`.
+    n_edges : numpy.ndarray of int, shape (A, B)
+    """
+
+    alpha1: np.ndarray
+    alpha2: np.ndarray
+    codes: np.ndarray
+    labels: list
+    classes: np.ndarray
+    n_edges: np.ndarray
+
+    def region(self, name: str = PHASE_CLASSES[0]) -> np.ndarray:
+        """Boolean mask, shape (A, B), of the grid points whose class is ``name``.
+
+        Parameters
+        ----------
+        name : str
+            One of :data:`PHASE_CLASSES`.
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (A, B)
+
+        Raises
+        ------
+        LearningError
+            For an unknown class name.
+        """
+        if name not in PHASE_CLASSES:
+            raise LearningError(f"phase class {name!r} is not one of {PHASE_CLASSES}")
+        return self.classes == PHASE_CLASSES.index(name)
+
+    def frame(self):
+        """One row per learned structure: class, edges, grid share and alpha ranges.
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
+        import pandas as pd
+
+        rows = []
+        for code, label in enumerate(self.labels):
+            mask = self.codes == code
+            i, j = np.nonzero(mask)
+            rows.append({"structure": label,
+                         "class": PHASE_CLASSES[int(self.classes[mask][0])],
+                         "edges": int(self.n_edges[mask][0]),
+                         "grid points": int(mask.sum()),
+                         "α1 from": float(self.alpha1[i.min()]), "α1 to": float(self.alpha1[i.max()]),
+                         "α2 from": float(self.alpha2[j.min()]), "α2 to": float(self.alpha2[j.max()])})
+        return pd.DataFrame(rows).sort_values("grid points", ascending=False,
+                                              kind="stable").reset_index(drop=True)
+
+
+def phase_map(source, alpha1_grid: Sequence[float], alpha2_grid: Sequence[float],
+              target: Mapping[str, Sequence[str]] | None = None,
+              options: LearningOptions | None = None, **overrides) -> PhaseMap:
+    """Classify the structure learned at every grid point (see :func:`structure_class`).
+
+    Parameters
+    ----------
+    source : EvidenceCounts or PreferenceDatabase
+    alpha1_grid, alpha2_grid : sequence of float
+        Values in [0, 1].
+    target : mapping, optional
+        Reference structure, default Fig. 6.
+    options, **overrides
+        Learner options.
+
+    Returns
+    -------
+    PhaseMap
+    """
+    opts = resolve_options(options, overrides)
+    if not isinstance(source, EvidenceCounts):
+        source = EvidenceCounts(source, opts.pair_reading)
+    codes, labels = alpha_phase_map(source, alpha1_grid, alpha2_grid, opts)
+    parents = []
+    for code in range(len(labels)):          # the structure itself, at its first grid point
+        i, j = np.argwhere(codes == code)[0]
+        parents.append(learn_structure(source, alpha1_grid[i], alpha2_grid[j],
+                                       opts).parents)
+    class_of = np.array([PHASE_CLASSES.index(structure_class(p, target)) for p in parents])
+    edges_of = np.array([len(edge_set(p)) for p in parents])
+    return PhaseMap(np.asarray(alpha1_grid, dtype=float), np.asarray(alpha2_grid, dtype=float),
+                    codes, list(labels), class_of[codes], edges_of[codes])
+
+
+def plot_alpha_phase_map(phase: PhaseMap, marker: tuple[float, float] | None = None):
+    """Two panels: the class of the learned structure and its number of edges over (α1, α2).
+
+    Parameters
+    ----------
+    phase : PhaseMap
+    marker : (float, float), optional
+        An (alpha1, alpha2) to mark, e.g. the reproduction's thresholds.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+    from matplotlib.patches import Patch
+
+    a1, a2 = phase.alpha1, phase.alpha2
+    extent = (a2[0], a2[-1], a1[0], a1[-1])
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.6))
+    cmap = ListedColormap(_PHASE_COLOURS)
+    norm = BoundaryNorm(np.arange(len(PHASE_CLASSES) + 1) - 0.5, len(PHASE_CLASSES))
+    axes[0].imshow(phase.classes, origin="lower", extent=extent, aspect="auto", cmap=cmap,
+                   norm=norm, interpolation="nearest")
+    axes[0].legend(handles=[Patch(color=c, label=n) for c, n in zip(_PHASE_COLOURS, PHASE_CLASSES)],
+                   loc="upper left", fontsize=7, framealpha=0.9)
+    axes[0].set_title("learned structure vs Fig. 6", fontsize=10)
+    image = axes[1].imshow(phase.n_edges, origin="lower", extent=extent, aspect="auto",
+                           cmap="magma_r", interpolation="nearest")
+    fig.colorbar(image, ax=axes[1], label="number of edges")
+    axes[1].set_title("edges learned", fontsize=10)
+    for ax in axes:
+        ax.set_xlabel("α2 (factor and edge threshold)")
+        ax.set_ylabel("α1 (comparability threshold)")
+        if marker is not None:
+            ax.plot(marker[1], marker[0], marker="*", color="red", ms=12, mec="black")
+    fig.tight_layout()
+    return fig
+
+
+def options_table(db: PreferenceDatabase, alpha1: float, alpha2: float):
+    """What each reading of the text changes at one (alpha1, alpha2).
+
+    Every alternative of :data:`OPTION_CHOICES` is applied alone on top of the
+    paper-faithful defaults.
+
+    Parameters
+    ----------
+    db : PreferenceDatabase
+    alpha1, alpha2 : float
+        Thresholds in [0, 1].
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``option``, ``value``, ``default`` (bool), ``erratum`` (its key
+        in ``errata.table("learning")``), ``structure`` (a
+        :data:`PHASE_CLASSES` name), ``edges``, ``optimum`` and
+        ``reproduces`` (exactly Fig. 6's edges, Table 2's printed rows and
+        the optimum :data:`cpnet_lab.reproduction.dataset.PAPER_OPTIMUM`); an option
+        that raises (e.g. ``cycles="error"`` on a cycle) shows the error.
+    """
+    import pandas as pd
+
+    defaults = LearningOptions()
+    rows = []
+    for name, values, key in OPTION_CHOICES:
+        for value in values:
+            row = {"option": name, "value": repr(value), "default": getattr(defaults, name) == value,
+                   "erratum": key}
+            try:
+                learned = learn(db, alpha1, alpha2, **{name: value})
+            except LearningError as exc:
+                row.update(structure="(error)", edges=None, optimum=str(exc)[:60],
+                           reproduces=False)
+            else:
+                check = _check(learned)
+                row.update(structure=structure_class(learned.parents),
+                           edges=len(learned.structure.edges), optimum=learned.optimum_string,
+                           reproduces=check)
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def _check(learned: Learned) -> bool:
+    comparison = table2_comparison(learned)
+    return (structure_class(learned.parents) == PHASE_CLASSES[0]
+            and bool(comparison["match"].all())
+            and learned.optimum_string == dataset.PAPER_OPTIMUM)
+
+
+def table2_comparison(learned: Learned, paper_rows: Sequence | None = None):
+    """Table 2 as printed against the learned CPTs, row by row.
+
+    Parameters
+    ----------
+    learned : cpnet_lab.learning.Learned
+    paper_rows : sequence of (variable, condition, preferred), optional
+        Default :data:`cpnet_lab.reproduction.dataset.TABLE2_ROWS`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``Variable``, ``Condition``, ``paper`` (Table 2's preference), ``learned``
+        (ours, or the flag / ``(no such row)``), ``status`` and ``match``.
+    """
+    import pandas as pd
+
+    rows = []
+    for variable, condition, preferred in (dataset.TABLE2_ROWS if paper_rows is None
+                                           else paper_rows):
+        paper = row_preference(variable, preferred)
+        try:
+            row = learned.cpt.lookup(variable, dict(condition))
+        except LearningError:
+            ours, status, match = "(no such row)", "missing", False
+        else:
+            status = row.status
+            ours = row.preference
+            match = row.preferred == preferred
+        rows.append({"Variable": variable, "Condition": condition_text(condition), "paper": paper,
+                     "learned": ours,
+                     "status": status, "match": match})
+    return pd.DataFrame(rows)
+
+
+def plot_table2(comparison, title: str = "Table 2: paper vs learned"):
+    """Draw a :func:`table2_comparison` as a table figure, mismatches in red.
+
+    Parameters
+    ----------
+    comparison : pandas.DataFrame
+        From :func:`table2_comparison`.
+    title : str
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    columns = ["Condition", "paper", "learned"]
+    cells = comparison[columns].values.tolist()
+    fig, ax = plt.subplots(figsize=(7.5, 0.35 * len(cells) + 0.9))
+    ax.axis("off")
+    table = ax.table(cellText=cells, colLabels=["Condition", "Preference (paper)",
+                                                "Preference (learned)"],
+                     loc="center", cellLoc="center")
+    table.auto_set_font_size(False)
+    table.set_fontsize(8)
+    table.scale(1.0, 1.3)
+    for k, match in enumerate(comparison["match"].tolist(), start=1):
+        colour = "#e5f5e0" if match else "#fcbba1"
+        table[k, 2].set_facecolor(colour)
+    for j in range(len(columns)):
+        table[0, j].set_facecolor("#dbe9f6")
+    ax.set_title(title, fontsize=10)
+    fig.tight_layout()
+    return fig
