@@ -348,3 +348,133 @@ def test_learn_cpt_rejects_cyclic_parents_naming_the_cycle():
         L.learn_cpt(HAND, {"C": ["C"]})
     # an acyclic chain is still accepted
     assert len(L.learn_cpt(HAND, {"B": ["A"], "C": ["B"]}).rows) == 1 + 2 + 2
+
+
+# --------------------------------------------------------------------------- exact thresholds
+# g3(A, B) = 2/3 exactly: A differs in three comparisons, all with B = 0 on both sides, and the
+# outcome with A = 0 wins one of them (N = 1/3, g1 = 1 - 1/3) or, mirrored, two (N = 2/3).
+TWO_THIRDS = {
+    "N = 1/3": PreferenceDatabase.from_pairs([("000", "100"), ("101", "001"), ("100", "001")],
+                                             attributes=("A", "B", "C")),
+    "N = 2/3": PreferenceDatabase.from_pairs([("100", "000"), ("001", "101"), ("001", "100")],
+                                             attributes=("A", "B", "C")),
+}
+
+
+def test_the_float_rounding_the_exact_tests_avoid():
+    """The erratum learning-exact-thresholds quotes these two floats."""
+    assert repr(1 - 1 / 3) == "0.6666666666666667" and repr(2 / 3) == "0.6666666666666666"
+    assert max(1 / 3, 1 - 1 / 3) > 2 / 3                 # the float g1 used to pass alpha2 = 2/3
+    assert L.exact_threshold("alpha2", 2 / 3) == Fraction(2, 3)
+    assert L.exact_threshold("alpha2", 0.7) == Fraction(7, 10)
+    assert L.exact_threshold("alpha1", 0.23) == Fraction(23, 100)
+
+
+@pytest.mark.parametrize("name", list(TWO_THIRDS))
+@pytest.mark.parametrize("alpha2", [2 / 3, Fraction(2, 3), "0.66", "0.67"])
+def test_alpha2_two_thirds_is_a_tie_in_both_implementations(name, alpha2):
+    db = TWO_THIRDS[name]
+    alpha2 = {"0.66": 0.66, "0.67": 0.67}.get(alpha2, alpha2)
+    for strict in (True, False):
+        slow = L.learn_structure_loop(db, 0, alpha2, strict=strict)
+        fast = L.learn_structure(db, 0, alpha2, strict=strict)
+        _same_structure(slow, fast)
+        assert slow.g3_exact[0, 1] == Fraction(2, 3)
+        drawn = ("B", "A") in fast.edges
+        exact = L.exact_threshold("alpha2", alpha2)
+        expected = exact < Fraction(2, 3) if strict else exact <= Fraction(2, 3)
+        assert drawn == expected, (strict, alpha2)
+        codes, labels = L.alpha_phase_map(db, [0], [alpha2], strict=strict)
+        assert labels[codes[0, 0]] == fast.label()
+
+
+def test_window_edges_of_every_ratio_on_the_reconstructed_data_set():
+    """At alpha = each evidence or g3 value of the data (as a Fraction and as its float), the
+    strict tests exclude it and the non-strict ones include it, in both implementations."""
+    from cpnet_lab.reproduction import dataset
+    db = dataset.database()
+    counts = L.EvidenceCounts(db)
+    evidences = sorted(set(counts.scale.values[r] for r in counts.scale.ranks["evidence"].ravel()))
+    base = L.learn_structure(counts, 0, 0.5)
+    g3s = sorted({v for v in base.g3_exact.ravel() if v is not None})
+    assert Fraction(2, 3) in g3s                # the ratio the float code got wrong
+    for e in evidences:
+        for alpha1 in (e, float(e)):
+            strict = L.learn_structure(counts, alpha1, 0.5)
+            loose = L.learn_structure(counts, alpha1, 0.5, strict=False)
+            exact = np.array([counts.scale.values[r] for r in counts.scale.ranks["evidence"].ravel()])
+            assert (strict.comparable.ravel() == (exact > e)).all()
+            assert (loose.comparable.ravel() == (exact >= e)).all()
+    for v in g3s:
+        for alpha2 in (v, float(v)):
+            for strict in (True, False):
+                fast = L.learn_structure(counts, dataset.ALPHA1, alpha2, strict=strict)
+                slow = L.learn_structure_loop(db, dataset.ALPHA1, alpha2, strict=strict)
+                _same_structure(slow, fast)
+                for _, _, g in fast.candidates:
+                    assert g > v if strict else g >= v
+
+
+def _old_float_order(db, alpha1, alpha2):
+    """The candidate order of the former float implementation (g1 = max(share, 1 - share))."""
+    counts = L.EvidenceCounts(db)
+    s = L.learn_structure(counts, alpha1, alpha2)
+    share = np.where(counts.subset > 0, counts.first_wins / np.maximum(counts.subset, 1), np.nan)
+    g1 = np.maximum(share, 1.0 - share)
+    index = {a: i for i, a in enumerate(s.attributes)}
+    floats = {}
+    for parent, child, _ in s.candidates:
+        m, c = index[child], index[parent]
+        factors = [g1[m, 0, c, b] for b in (0, 1) if s.factor[m, 0, c, b] and np.isfinite(g1[m, 0, c, b])]
+        floats[(parent, child)] = max(factors)
+    return sorted(floats, key=lambda e: (-floats[e], index[e[1]], index[e[0]]))
+
+
+def test_tied_candidates_follow_attribute_order_not_float_noise():
+    rng = make_rng(21)
+    differs = 0
+    for _ in range(300):
+        db = random_db(rng, n_attributes=int(rng.integers(3, 6)), n_outcomes=int(rng.integers(5, 10)))
+        for tie_break, sign in (("attribute_order", 1), ("reverse_attribute_order", -1)):
+            s = L.learn_structure(db, 0, 0.5, tie_break=tie_break)
+            index = {a: i for i, a in enumerate(s.attributes)}
+            for (p1, c1, g1), (p2, c2, g2) in zip(s.candidates, s.candidates[1:]):
+                assert g1 >= g2
+                if g1 == g2:
+                    assert (sign * index[c1], sign * index[p1]) < (sign * index[c2], sign * index[p2])
+        s = L.learn_structure(db, 0, 0.5)
+        differs += _old_float_order(db, 0, 0.5) != [(p, c) for p, c, _ in s.candidates]
+    assert differs > 0          # the sample holds databases the float order got wrong
+
+
+# --------------------------------------------------------------------------- property test
+from hypothesis import HealthCheck, given, settings, strategies as st  # noqa: E402
+
+
+@st.composite
+def databases_and_thresholds(draw):
+    n = draw(st.integers(2, 5))
+    outcomes = draw(st.lists(st.integers(0, 2 ** n - 1), min_size=3, max_size=min(9, 2 ** n),
+                             unique=True))
+    codes = [format(o, f"0{n}b") for o in outcomes]
+    pairs = [(a, b) for i, a in enumerate(codes) for b in codes[i + 1:]]
+    flips = draw(st.lists(st.booleans(), min_size=len(pairs), max_size=len(pairs)))
+    pairs = [(b, a) if f else (a, b) for (a, b), f in zip(pairs, flips)]      # may be intransitive
+    keep = draw(st.lists(st.booleans(), min_size=len(pairs), max_size=len(pairs)))
+    kept = [p for p, k in zip(pairs, keep) if k]
+    db = PreferenceDatabase.from_pairs(kept if len(kept) >= 2 else pairs[:2])
+    ratios = sorted({Fraction(a, b) for b in range(1, 7) for a in range(b + 1)})
+    threshold = st.one_of(st.sampled_from(ratios), st.sampled_from(ratios).map(float),
+                          st.floats(0, 1))
+    return db, draw(threshold), draw(threshold), draw(st.sampled_from(OPTION_SETS))
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(databases_and_thresholds())
+def test_fast_path_equals_the_loop_oracle_on_random_databases(case):
+    db, alpha1, alpha2, overrides = case
+    slow = L.learn_structure_loop(db, alpha1, alpha2, **overrides)
+    fast = L.learn_structure(db, alpha1, alpha2, **overrides)
+    _same_structure(slow, fast)
+    codes, labels = L.alpha_phase_map(db, [alpha1], [alpha2], **overrides)
+    assert labels[codes[0, 0]] == fast.label()

@@ -25,8 +25,11 @@ from cpnet_lab.learning.definitions import check_database
 from cpnet_lab.learning.options import LearningOptions, resolve_options
 from cpnet_lab.learning.preferences import PreferenceDatabase
 
-__all__ = ["CPTRow", "CPTResult", "SUM_KEYS", "learn_cpt", "literal_verdict", "vote_verdict",
+__all__ = ["CPTRow", "CPTResult", "SUM_KEYS", "MAX_PARENTS", "learn_cpt", "literal_verdict", "vote_verdict",
            "row_preference", "topological_order", "optimal_sweep"]
+
+#: Most parents an attribute may have in :func:`learn_cpt`: its CPT has ``2 ** parents`` rows.
+MAX_PARENTS = 20
 
 #: Keys of the literal rule's counts: Sum(Pi=0|T_g), Sum(Pi=1|T_g), Sum(Pi=0|T_b), Sum(Pi=1|T_b).
 SUM_KEYS = ("sum_g0", "sum_g1", "sum_b0", "sum_b1")
@@ -151,6 +154,11 @@ def _check_parents(db: PreferenceDatabase, parents: Mapping) -> None:
         raise LearningError(f"parents must be a mapping {{attribute: [parents]}}, got "
                             f"{type(parents).__name__}")
     for child, ps in parents.items():
+        if isinstance(ps, (str, bytes)) or not isinstance(ps, (list, tuple)):
+            raise LearningError(f"parents[{child!r}] must be a list of attribute names, got {ps!r}")
+        if len(ps) > MAX_PARENTS:
+            raise LearningError(f"attribute {child!r} has {len(ps)} parents; a CPT has 2 ** parents "
+                                f"rows and learn_cpt allows at most MAX_PARENTS = {MAX_PARENTS}")
         for name in [child, *ps]:
             if name not in db.attributes:
                 raise LearningError(f"CPT attribute {name!r} is not an attribute of the "
@@ -213,8 +221,9 @@ def learn_cpt(db: PreferenceDatabase, parents: Mapping[str, Sequence[str]],
     Raises
     ------
     LearningError
-        A parent or child name that is not an attribute of the database, or
-        parent sets that form a cycle (the message names it).
+        A parent or child name that is not an attribute of the database, more
+        than :data:`MAX_PARENTS` parents, or parent sets that form a cycle (the
+        message names it).
 
     Examples
     --------
