@@ -20,9 +20,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import append_results, summary, time_calls  # noqa: E402
 
-from cpnet_lab.reproduction import dataset
-from cpnet_lab.learning import core as learning  # noqa: E402
-from cpnet_lab.learning.preferences import PreferenceDatabase  # noqa: E402
+from cpnet_lab import learning  # noqa: E402
+from cpnet_lab.learning import PreferenceDatabase  # noqa: E402
+from cpnet_lab.reproduction import dataset  # noqa: E402
 from cpnet_lab.rng import make_rng  # noqa: E402
 
 
@@ -81,9 +81,11 @@ def main():
     ]
     met = (update["median"] <= 2e-3 and phase["median"] <= 2.0 and large_t["median"] <= 1.0)
     append_results("CP-net learning (Alg. 2 + Alg. 3)", ["case", "median ms", "worst ms", "goal ms"],
-                   rows, notes=f"All goals met: {met}. Counts: bit-packed AND + popcount; phase "
-                               "map: g3 of the whole grid as arrays, edge drawing once per "
-                               "distinct candidate set.")
+                   rows, notes=f"All goals met: {met}. Counts: bit-packed AND + popcount; exact "
+                               "thresholds: every ratio ranked once on a RatioScale (Fractions), "
+                               "each alpha a binary search, the tests integer rank comparisons; "
+                               "phase map: g3 ranks of the whole grid as arrays, edge drawing "
+                               "once per distinct candidate set. The oracles compute Fractions.")
 
 
 if __name__ == "__main__":

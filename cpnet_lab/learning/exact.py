@@ -174,6 +174,18 @@ def to_floats(values) -> np.ndarray:
                     dtype=float).reshape(np.shape(values))
 
 
+def _increasing(pairs: np.ndarray) -> list[int]:
+    """Indices that sort distinct reduced fractions ``pairs[:, 0] / pairs[:, 1]`` increasingly.
+
+    Two distinct fractions in [0, 1] with denominators below ``D`` differ by
+    at least ``1 / D**2``, more than the rounding of a float quotient while
+    ``D < 2**26``: then the float order is the exact order.
+    """
+    if len(pairs) and int(pairs[:, 1].max()) < 2 ** 26:
+        return np.argsort(pairs[:, 0] / pairs[:, 1], kind="stable").tolist()
+    return sorted(range(len(pairs)), key=lambda k: Fraction(int(pairs[k, 0]), int(pairs[k, 1])))
+
+
 class RatioScale:
     """The distinct values of several arrays of ratios, in increasing order, and their ranks.
 
@@ -211,7 +223,7 @@ class RatioScale:
         defined = [np.stack([n[d], m[d]], axis=1) for n, m, d in reduced.values()]
         stacked = np.concatenate(defined + [np.empty((0, 2), np.int64)])
         pairs, inverse = np.unique(stacked, axis=0, return_inverse=True)
-        order = sorted(range(len(pairs)), key=lambda k: Fraction(int(pairs[k, 0]), int(pairs[k, 1])))
+        order = _increasing(pairs)
         position = np.empty(len(pairs), dtype=np.int64)
         position[order] = np.arange(len(pairs))
         self.values = [Fraction(int(pairs[k, 0]), int(pairs[k, 1])) for k in order]
