@@ -108,3 +108,36 @@ def test_attribute_names():
                                       attributes=("x", "y"))
     with pytest.raises(CpnetLabError):
         PreferenceDatabase.from_pairs([("01", "00")], attributes=("x", "x"))
+
+
+def test_cyclic_triples_match_brute_force():
+    """The sparse count of intransitive triples equals a brute-force count over all triples."""
+    import itertools
+
+    from cpnet_lab.rng import make_rng
+    rng = make_rng(8)
+    for _ in range(30):
+        codes = sorted({format(int(v), "04b") for v in rng.integers(0, 16, 9)})
+        pairs = [(a, b) if rng.random() < 0.5 else (b, a)
+                 for a, b in itertools.combinations(codes, 2) if rng.random() < 0.7]
+        if len(pairs) < 2:
+            continue
+        db = PreferenceDatabase.from_pairs(pairs)
+        beats = set(pairs)
+        brute = {min((a, b, c), (b, c, a), (c, a, b)) for a, b, c in itertools.permutations(codes, 3)
+                 if (a, b) in beats and (b, c) in beats and (c, a) in beats}
+        assert db.n_cyclic_triples == len(brute)
+        for a, b, c in db.cyclic_triples(50):
+            assert (a, b) in beats and (b, c) in beats and (c, a) in beats
+        assert len(db.cyclic_triples(50)) == min(len(brute), 50)
+        assert ("cyclic triple" in repr(db)) == bool(brute)
+
+
+def test_summary_names_labelled_cycles():
+    db = PreferenceDatabase.from_ranking(["01", "00", "11"], names=["T1", "T2", "T3"])
+    assert db.n_cyclic_triples == 0 and "transitive" in db.summary()
+    cyclic = PreferenceDatabase(["01", "00", "11"], ["00", "11", "01"],
+                                labels=[("T1", "T2"), ("T2", "T3"), ("T3", "T1")])
+    assert cyclic.cyclic_triples() == [("T1", "T2", "T3")]
+    assert "e.g. T1 ≻ T2 ≻ T3 ≻ T1" in cyclic.summary()
+    assert repr(cyclic).endswith("1 cyclic triple (e.g. T1 ≻ T2 ≻ T3 ≻ T1))")

@@ -39,6 +39,12 @@ PARAMETERS = {
 **overrides
     Fields of :class:`LearningOptions` that replace those of ``options``,
     e.g. ``cpt_rule="pairwise_vote"``.""",
+    "subset": """%(db)s
+%(attribute)s
+%(pair)s
+%(condition)s
+%(value)s
+%(reading)s""",
     "learned": """learned : Learned
     The result of :func:`cpnet_lab.learning.learn`.""",
 }
@@ -68,5 +74,8 @@ def fill_doc(obj):
         return "\n".join(indent + line if line else line for line in text.splitlines())
 
     if obj.__doc__:
-        obj.__doc__ = _MARK.sub(entry, obj.__doc__)
+        doc = obj.__doc__
+        while _MARK.search(doc):             # entries may name other entries
+            doc = _MARK.sub(entry, doc)
+        obj.__doc__ = doc
     return obj

@@ -211,6 +211,15 @@ def learn_structure(source, alpha1, alpha2, options: LearningOptions | None = No
                      dropped, opts, g3_exact)
 
 
+def _grid(source, alpha1_grid, alpha2_grid, options, overrides):
+    """Options, counts, exact grids and an empty code array of a phase map."""
+    opts = resolve_options(options, overrides)
+    counts = counts_for(source, opts)
+    a1 = [exact_threshold("alpha1", a) for a in alpha1_grid]
+    a2 = [exact_threshold("alpha2", a) for a in alpha2_grid]
+    return opts, counts, a1, a2, np.zeros((len(a1), len(a2)), dtype=np.int64)
+
+
 @fill_doc
 def alpha_phase_map(source, alpha1_grid: Sequence, alpha2_grid: Sequence,
                     options: LearningOptions | None = None, **overrides):
@@ -244,11 +253,7 @@ def alpha_phase_map(source, alpha1_grid: Sequence, alpha2_grid: Sequence,
     >>> codes.tolist(), labels
     ([[0, 1], [1, 1]], ['P1<-P3; P3<-P2', '(no edge)'])
     """
-    opts = resolve_options(options, overrides)
-    counts = counts_for(source, opts)
-    a1 = [exact_threshold("alpha1", a) for a in alpha1_grid]
-    a2 = [exact_threshold("alpha2", a) for a in alpha2_grid]
-    codes = np.zeros((len(a1), len(a2)), dtype=np.int64)
+    opts, counts, a1, a2, codes = _grid(source, alpha1_grid, alpha2_grid, options, overrides)
     if not a1 or not a2:
         return codes, []
     scale, strict, n = counts.scale, opts.strict, len(counts.attributes)
@@ -295,11 +300,7 @@ def alpha_phase_map_loop(source, alpha1_grid: Sequence, alpha2_grid: Sequence,
     labels : list of str
         As for :func:`alpha_phase_map`.
     """
-    opts = resolve_options(options, overrides)
-    counts = counts_for(source, opts)
-    a1 = [exact_threshold("alpha1", a) for a in alpha1_grid]
-    a2 = [exact_threshold("alpha2", a) for a in alpha2_grid]
-    codes = np.zeros((len(a1), len(a2)), dtype=np.int64)
+    opts, counts, a1, a2, codes = _grid(source, alpha1_grid, alpha2_grid, options, overrides)
     labels: list[str] = []
     for i, x in enumerate(a1):
         for j, y in enumerate(a2):

@@ -126,12 +126,7 @@ def conditional_subset(db: PreferenceDatabase, attribute: str, pair, condition: 
 
     Parameters
     ----------
-    %(db)s
-    %(attribute)s
-    %(pair)s
-    %(condition)s
-    %(value)s
-    %(reading)s
+    %(subset)s
 
     Returns
     -------
@@ -150,12 +145,7 @@ def conditional_evidence(db: PreferenceDatabase, attribute: str, pair, condition
 
     Parameters
     ----------
-    %(db)s
-    %(attribute)s
-    %(pair)s
-    %(condition)s
-    %(value)s
-    %(reading)s
+    %(subset)s
 
     Returns
     -------
@@ -177,12 +167,7 @@ def g1(db: PreferenceDatabase, attribute: str, pair, condition: str, value: int,
 
     Parameters
     ----------
-    %(db)s
-    %(attribute)s
-    %(pair)s
-    %(condition)s
-    %(value)s
-    %(reading)s
+    %(subset)s
 
     Returns
     -------

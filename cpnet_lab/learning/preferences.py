@@ -543,7 +543,7 @@ class PreferenceDatabase:
         lines = [f"{len(self)} comparisons of {len(self.outcomes())} outcomes over "
                  f"{self.n_attributes} attributes {self.attributes[0]}..{self.attributes[-1]}"]
         if count:
-            examples = "; ".join(" ≻ ".join((*t, t[0])) for t in self.cyclic_triples(3))
+            examples = "; ".join(_cycle_text(t) for t in self.cyclic_triples(3))
             lines.append(f"intransitive: {count} cyclic triple{'s' if count > 1 else ''}, "
                          f"e.g. {examples}")
         else:
@@ -554,11 +554,15 @@ class PreferenceDatabase:
         count = self.n_cyclic_triples
         cycles = ""
         if count:
-            first = self.cyclic_triples(1)[0]
-            cycles = f", {count} cyclic triple{'s' if count > 1 else ''} (e.g. " \
-                     f"{' ≻ '.join((*first, first[0]))})"
+            cycles = (f", {count} cyclic triple{'s' if count > 1 else ''} (e.g. "
+                      f"{_cycle_text(self.cyclic_triples(1)[0])})")
         return (f"PreferenceDatabase({len(self)} pairs over {self.n_attributes} attributes "
                 f"{self.attributes[0]}..{self.attributes[-1]}{cycles})")
+
+
+def _cycle_text(triple) -> str:
+    """``("a", "b", "c")`` -> ``"a ≻ b ≻ c ≻ a"``."""
+    return " ≻ ".join((*triple, triple[0]))
 
 
 def _rows(outcomes, attributes, where):
