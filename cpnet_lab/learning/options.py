@@ -36,7 +36,7 @@ class LearningOptions:
     strict: bool = _option(
         True, (True, False), "learning-alg2-strict",
         "``>`` (default) or ``>=`` in the alpha1, factor and edge tests.")
-    edge_threshold: object = _option(
+    edge_threshold: float | None = _option(
         None, None, "learning-alg2-alpha2-double-role",
         "Threshold of ``g3`` for drawing an edge, read exactly like alpha2; None (default) "
         "means alpha2.", shown=(None, 0.6, 0.8))
