@@ -22,7 +22,7 @@ from cpnet_lab.learning.options import LearningOptions, resolve_options
 from cpnet_lab.learning.preferences import PreferenceDatabase
 from cpnet_lab.learning.structure import Structure, draw_edges, structure_label, parents_of
 
-__all__ = ["EvidenceCounts", "learn_structure", "counts_for", "alpha_phase_map",
+__all__ = ["EvidenceCounts", "learn_structure", "counts_for", "options_and_counts", "alpha_phase_map",
            "alpha_phase_map_loop"]
 
 
@@ -136,6 +136,12 @@ class EvidenceCounts:
         return self.db.attributes
 
 
+def options_and_counts(source, options: LearningOptions | None, overrides: dict):
+    """The resolved options and the counts of ``source`` for them (see :func:`counts_for`)."""
+    opts = resolve_options(options, overrides)
+    return opts, counts_for(source, opts)
+
+
 def counts_for(source, opts: LearningOptions) -> EvidenceCounts:
     """``source`` as EvidenceCounts for ``opts.pair_reading`` (computed from a database)."""
     if isinstance(source, EvidenceCounts):
@@ -194,8 +200,7 @@ def learn_structure(source, alpha1, alpha2, options: LearningOptions | None = No
     >>> structure.dropped[0]["cycle"]          # P1 -> P3 ties P3 -> P1 at g3 = 1 and comes later
     ['P3', 'P1', 'P3']
     """
-    opts = resolve_options(options, overrides)
-    counts = counts_for(source, opts)
+    opts, counts = options_and_counts(source, options, overrides)
     alpha1 = exact_threshold("alpha1", alpha1)
     alpha2 = exact_threshold("alpha2", alpha2)
     scale, strict = counts.scale, opts.strict
@@ -213,8 +218,7 @@ def learn_structure(source, alpha1, alpha2, options: LearningOptions | None = No
 
 def _grid(source, alpha1_grid, alpha2_grid, options, overrides):
     """Options, counts, exact grids and an empty code array of a phase map."""
-    opts = resolve_options(options, overrides)
-    counts = counts_for(source, opts)
+    opts, counts = options_and_counts(source, options, overrides)
     a1 = [exact_threshold("alpha1", a) for a in alpha1_grid]
     a2 = [exact_threshold("alpha2", a) for a in alpha2_grid]
     return opts, counts, a1, a2, np.zeros((len(a1), len(a2)), dtype=np.int64)

@@ -7,9 +7,9 @@ from dataclasses import dataclass
 from cpnet_lab.cpnet.draw import condition_text
 from cpnet_lab.learning._docs import fill_doc
 from cpnet_lab.learning.alg3 import CPTResult, learn_cpt, optimal_sweep, topological_order
-from cpnet_lab.learning.counts import counts_for, learn_structure
+from cpnet_lab.learning.counts import learn_structure, options_and_counts
 from cpnet_lab.learning.definitions import check_database
-from cpnet_lab.learning.options import LearningOptions, resolve_options
+from cpnet_lab.learning.options import LearningOptions
 from cpnet_lab.learning.preferences import PreferenceDatabase
 from cpnet_lab.learning.structure import Structure
 
@@ -87,8 +87,7 @@ def learn(source, alpha1, alpha2, options: LearningOptions | None = None,
     >>> learned.structure.label(), learned.optimum_string
     ('P1<-P3; P3<-P2', '100')
     """
-    opts = resolve_options(options, overrides)
-    counts = counts_for(source, opts)
+    opts, counts = options_and_counts(source, options, overrides)
     structure = learn_structure(counts, alpha1, alpha2, opts)
     cpt = learn_cpt(counts.db, structure.parents, opts)
     return Learned(structure, cpt, optimal_sweep(cpt, counts.attributes))
