@@ -1,13 +1,14 @@
 """Definitions 1-5, Alg. 2 (loop oracle vs counts), Alg. 3, options and bad input."""
 
 import itertools
+from fractions import Fraction
 
 import numpy as np
 import pytest
 
-from cpnet_lab.learning import core as L
+from cpnet_lab import learning as L
 from cpnet_lab.errors import LearningError
-from cpnet_lab.learning.preferences import PreferenceDatabase
+from cpnet_lab.learning import PreferenceDatabase
 from cpnet_lab.rng import make_rng
 
 # A hand-worked database over A, B, C (see test_definitions_by_hand).
@@ -27,26 +28,40 @@ def random_db(rng, n_attributes=5, n_outcomes=7):
 
 def test_definitions_by_hand():
     assert L.value_pair_subset(HAND, "A") == [0, 1, 2]
-    assert L.unconditional_evidence(HAND, "A") == 0.75
+    assert L.unconditional_evidence(HAND, "A") == Fraction(3, 4)
     assert L.conditional_subset(HAND, "A", (0, 1), "B", 0) == [0, 2]
-    assert L.conditional_evidence(HAND, "A", (0, 1), "B", 0) == pytest.approx(2 / 3)
-    assert L.conditional_evidence(HAND, "A", (0, 1), "B", 1) == pytest.approx(1 / 3)
-    assert L.g1(HAND, "A", (0, 1), "B", 0) == 0.5       # one win each way
-    assert L.g1(HAND, "A", (0, 1), "B", 1) == 1.0
-    # alpha2 = 0.5: only B = 0 is a factor, g3 = 0.5, not > 0.5: no edge B -> A
-    assert L.g3(HAND, "A", "B", 0.0, 0.5) == 0.5
+    assert L.conditional_evidence(HAND, "A", (0, 1), "B", 0) == Fraction(2, 3)
+    assert L.conditional_evidence(HAND, "A", (0, 1), "B", 1) == Fraction(1, 3)
+    assert L.g1(HAND, "A", (0, 1), "B", 0) == Fraction(1, 2)       # one win each way
+    assert L.g1(HAND, "A", (0, 1), "B", 1) == 1
+    # alpha2 = 0.5: only B = 0 is a factor, g3 = 1/2, not > 1/2: no edge B -> A
+    assert L.g3(HAND, "A", "B", 0.0, 0.5) == Fraction(1, 2)
     assert ("B", "A") not in L.learn_structure_loop(HAND, 0.0, 0.5).edges
     # alpha2 = 0.3: both values are factors, g3 = 1: edge B -> A
-    assert L.g3(HAND, "A", "B", 0.0, 0.3) == 1.0
+    assert L.g3(HAND, "A", "B", 0.0, 0.3) == 1
     assert ("B", "A") in L.learn_structure_loop(HAND, 0.0, 0.3).edges
     # C splits 1/2 : 1/2 -> no factor at alpha2 = 0.5 strictly, both factors non-strictly
-    assert np.isnan(L.g3(HAND, "A", "C", 0.0, 0.5))
-    assert L.g3(HAND, "A", "C", 0.0, 0.5, strict=False) == 1.0
+    assert L.g3(HAND, "A", "C", 0.0, 0.5) is None
+    assert L.g3(HAND, "A", "C", 0.0, 0.5, strict=False) == 1
     # the ordered reading makes g1 trivially 1
-    assert L.g1(HAND, "A", (0, 1), "B", 0, reading="ordered") == 1.0
-    # alpha1: A is comparable iff 0.75 > alpha1
-    assert np.isnan(L.g3(HAND, "A", "B", 0.75, 0.3))
-    assert L.g3(HAND, "A", "B", 0.75, 0.3, strict=False) == 1.0
+    assert L.g1(HAND, "A", (0, 1), "B", 0, reading="ordered") == 1
+    # alpha1: A is comparable iff 3/4 > alpha1
+    assert L.g3(HAND, "A", "B", 0.75, 0.3) is None
+    assert L.g3(HAND, "A", "B", 0.75, 0.3, strict=False) == 1
+    # B differs only in the last comparison, where C differs too: E(C=b | B) is undefined
+    assert L.conditional_evidence(HAND, "B", (0, 1), "C", 0) is None
+    assert L.g1(HAND, "B", (0, 1), "C", 0) is None
+    assert L.conditional_evidence(HAND, "C", (0, 1), "A", 0) == 0       # defined, empty share
+
+
+def _same_structure(slow, fast):
+    np.testing.assert_array_equal(slow.g3_exact, fast.g3_exact)
+    np.testing.assert_array_equal(np.isnan(slow.g3), np.isnan(fast.g3))
+    np.testing.assert_array_equal(slow.factor, fast.factor)
+    np.testing.assert_array_equal(slow.comparable, fast.comparable)
+    assert slow.candidates == fast.candidates
+    assert slow.edges == fast.edges
+    assert slow.dropped == fast.dropped
 
 
 OPTION_SETS = [
@@ -69,12 +84,7 @@ def test_counts_match_the_loop_oracle(overrides):
                                tuple(rng.random(2))]:
             slow = L.learn_structure_loop(db, alpha1, alpha2, **overrides)
             fast = L.learn_structure(counts, alpha1, alpha2, **overrides)
-            np.testing.assert_array_equal(np.isnan(slow.g3), np.isnan(fast.g3))
-            np.testing.assert_allclose(np.nan_to_num(slow.g3), np.nan_to_num(fast.g3), atol=1e-12)
-            np.testing.assert_array_equal(slow.factor, fast.factor)
-            np.testing.assert_array_equal(slow.comparable, fast.comparable)
-            assert slow.edges == fast.edges
-            assert slow.dropped == fast.dropped
+            _same_structure(slow, fast)
 
 
 def test_edges_are_acyclic_and_above_threshold():
@@ -99,9 +109,9 @@ def test_two_cycle_is_broken_by_the_tie_break():
     db = PreferenceDatabase.from_pairs(
         [("00", "10"), ("01", "11"), ("00", "01"), ("11", "10")], attributes=("A", "B"))
     s = L.learn_structure_loop(db, 0.0, 0.0)
-    assert s.g3[0, 1] == s.g3[1, 0] == 1.0
+    assert s.g3_exact[0, 1] == s.g3_exact[1, 0] == 1
     assert s.edges == [("B", "A")]
-    assert s.dropped == [{"parent": "A", "child": "B", "g3": 1.0, "cycle": ["B", "A", "B"]}]
+    assert s.dropped == [{"parent": "A", "child": "B", "g3": 1, "cycle": ["B", "A", "B"]}]
     r = L.learn_structure(db, 0.0, 0.0, tie_break="reverse_attribute_order")
     assert r.edges == [("A", "B")]
     with pytest.raises(LearningError, match="closes the cycle"):
@@ -120,16 +130,16 @@ def loop_literal_cpt(db, variable, parents, assignment, condition="own"):
     """Alg. 3's Sums as plain loops."""
     i = db.index_of(variable)
     idx = [db.index_of(p) for p in parents]
-    sums = {"g0": 0, "g1": 0, "b0": 0, "b1": 0}
+    sums = {"sum_g0": 0, "sum_g1": 0, "sum_b0": 0, "sum_b1": 0}
     for b, w in zip(db.better, db.worse):
         gm = all(b[j] == v for j, v in zip(idx, assignment))
         bm = all(w[j] == v for j, v in zip(idx, assignment))
         if condition == "both":
             gm = bm = gm and bm
         if gm:
-            sums[f"g{b[i]}"] += 1
+            sums[f"sum_g{b[i]}"] += 1
         if bm:
-            sums[f"b{w[i]}"] += 1
+            sums[f"sum_b{w[i]}"] += 1
     return sums
 
 
@@ -145,7 +155,8 @@ def test_literal_cpt_matches_loops(condition):
             expected = loop_literal_cpt(db, row.variable, ps, [row.condition[p] for p in ps],
                                         condition)
             assert row.counts == expected
-            zero, one = expected["g0"] > expected["b1"], expected["g1"] > expected["b0"]
+            zero = expected["sum_g0"] > expected["sum_b1"]
+            one = expected["sum_g1"] > expected["sum_b0"]
             if zero and one:
                 assert row.status == "conflict" and row.preferred is None
             elif zero or one:
@@ -204,7 +215,8 @@ def test_learn_sweep_and_table2_marks_printed_rows():
             assert row.Preference.startswith(f"{name} = {value} ≻")
 
 
-@pytest.mark.parametrize("alpha", [-0.1, 1.5, float("nan"), "x", None, True])
+@pytest.mark.parametrize("alpha", [-0.1, 1.5, float("nan"), "x", "0.5", None, True,
+                                   np.bool_(False), Fraction(3, 2), 1j])
 def test_bad_alpha(alpha):
     with pytest.raises(LearningError, match="alpha1 must be a number in \\[0, 1\\]"):
         L.learn_structure(HAND, alpha, 0.5)
@@ -336,3 +348,133 @@ def test_learn_cpt_rejects_cyclic_parents_naming_the_cycle():
         L.learn_cpt(HAND, {"C": ["C"]})
     # an acyclic chain is still accepted
     assert len(L.learn_cpt(HAND, {"B": ["A"], "C": ["B"]}).rows) == 1 + 2 + 2
+
+
+# --------------------------------------------------------------------------- exact thresholds
+# g3(A, B) = 2/3 exactly: A differs in three comparisons, all with B = 0 on both sides, and the
+# outcome with A = 0 wins one of them (N = 1/3, g1 = 1 - 1/3) or, mirrored, two (N = 2/3).
+TWO_THIRDS = {
+    "N = 1/3": PreferenceDatabase.from_pairs([("000", "100"), ("101", "001"), ("100", "001")],
+                                             attributes=("A", "B", "C")),
+    "N = 2/3": PreferenceDatabase.from_pairs([("100", "000"), ("001", "101"), ("001", "100")],
+                                             attributes=("A", "B", "C")),
+}
+
+
+def test_the_float_rounding_the_exact_tests_avoid():
+    """The erratum learning-exact-thresholds quotes these two floats."""
+    assert repr(1 - 1 / 3) == "0.6666666666666667" and repr(2 / 3) == "0.6666666666666666"
+    assert max(1 / 3, 1 - 1 / 3) > 2 / 3                 # the float g1 used to pass alpha2 = 2/3
+    assert L.exact_threshold("alpha2", 2 / 3) == Fraction(2, 3)
+    assert L.exact_threshold("alpha2", 0.7) == Fraction(7, 10)
+    assert L.exact_threshold("alpha1", 0.23) == Fraction(23, 100)
+
+
+@pytest.mark.parametrize("name", list(TWO_THIRDS))
+@pytest.mark.parametrize("alpha2", [2 / 3, Fraction(2, 3), "0.66", "0.67"])
+def test_alpha2_two_thirds_is_a_tie_in_both_implementations(name, alpha2):
+    db = TWO_THIRDS[name]
+    alpha2 = {"0.66": 0.66, "0.67": 0.67}.get(alpha2, alpha2)
+    for strict in (True, False):
+        slow = L.learn_structure_loop(db, 0, alpha2, strict=strict)
+        fast = L.learn_structure(db, 0, alpha2, strict=strict)
+        _same_structure(slow, fast)
+        assert slow.g3_exact[0, 1] == Fraction(2, 3)
+        drawn = ("B", "A") in fast.edges
+        exact = L.exact_threshold("alpha2", alpha2)
+        expected = exact < Fraction(2, 3) if strict else exact <= Fraction(2, 3)
+        assert drawn == expected, (strict, alpha2)
+        codes, labels = L.alpha_phase_map(db, [0], [alpha2], strict=strict)
+        assert labels[codes[0, 0]] == fast.label()
+
+
+def test_window_edges_of_every_ratio_on_the_reconstructed_data_set():
+    """At alpha = each evidence or g3 value of the data (as a Fraction and as its float), the
+    strict tests exclude it and the non-strict ones include it, in both implementations."""
+    from cpnet_lab.reproduction import dataset
+    db = dataset.database()
+    counts = L.EvidenceCounts(db)
+    evidences = sorted(set(counts.scale.values[r] for r in counts.scale.ranks["evidence"].ravel()))
+    base = L.learn_structure(counts, 0, 0.5)
+    g3s = sorted({v for v in base.g3_exact.ravel() if v is not None})
+    assert Fraction(2, 3) in g3s                # the ratio the float code got wrong
+    for e in evidences:
+        for alpha1 in (e, float(e)):
+            strict = L.learn_structure(counts, alpha1, 0.5)
+            loose = L.learn_structure(counts, alpha1, 0.5, strict=False)
+            exact = np.array([counts.scale.values[r] for r in counts.scale.ranks["evidence"].ravel()])
+            assert (strict.comparable.ravel() == (exact > e)).all()
+            assert (loose.comparable.ravel() == (exact >= e)).all()
+    for v in g3s:
+        for alpha2 in (v, float(v)):
+            for strict in (True, False):
+                fast = L.learn_structure(counts, dataset.ALPHA1, alpha2, strict=strict)
+                slow = L.learn_structure_loop(db, dataset.ALPHA1, alpha2, strict=strict)
+                _same_structure(slow, fast)
+                for _, _, g in fast.candidates:
+                    assert g > v if strict else g >= v
+
+
+def _old_float_order(db, alpha1, alpha2):
+    """The candidate order of the former float implementation (g1 = max(share, 1 - share))."""
+    counts = L.EvidenceCounts(db)
+    s = L.learn_structure(counts, alpha1, alpha2)
+    share = np.where(counts.subset > 0, counts.first_wins / np.maximum(counts.subset, 1), np.nan)
+    g1 = np.maximum(share, 1.0 - share)
+    index = {a: i for i, a in enumerate(s.attributes)}
+    floats = {}
+    for parent, child, _ in s.candidates:
+        m, c = index[child], index[parent]
+        factors = [g1[m, 0, c, b] for b in (0, 1) if s.factor[m, 0, c, b] and np.isfinite(g1[m, 0, c, b])]
+        floats[(parent, child)] = max(factors)
+    return sorted(floats, key=lambda e: (-floats[e], index[e[1]], index[e[0]]))
+
+
+def test_tied_candidates_follow_attribute_order_not_float_noise():
+    rng = make_rng(21)
+    differs = 0
+    for _ in range(300):
+        db = random_db(rng, n_attributes=int(rng.integers(3, 6)), n_outcomes=int(rng.integers(5, 10)))
+        for tie_break, sign in (("attribute_order", 1), ("reverse_attribute_order", -1)):
+            s = L.learn_structure(db, 0, 0.5, tie_break=tie_break)
+            index = {a: i for i, a in enumerate(s.attributes)}
+            for (p1, c1, g1), (p2, c2, g2) in zip(s.candidates, s.candidates[1:]):
+                assert g1 >= g2
+                if g1 == g2:
+                    assert (sign * index[c1], sign * index[p1]) < (sign * index[c2], sign * index[p2])
+        s = L.learn_structure(db, 0, 0.5)
+        differs += _old_float_order(db, 0, 0.5) != [(p, c) for p, c, _ in s.candidates]
+    assert differs > 0          # the sample holds databases the float order got wrong
+
+
+# --------------------------------------------------------------------------- property test
+from hypothesis import HealthCheck, given, settings, strategies as st  # noqa: E402
+
+
+@st.composite
+def databases_and_thresholds(draw):
+    n = draw(st.integers(2, 5))
+    outcomes = draw(st.lists(st.integers(0, 2 ** n - 1), min_size=3, max_size=min(9, 2 ** n),
+                             unique=True))
+    codes = [format(o, f"0{n}b") for o in outcomes]
+    pairs = [(a, b) for i, a in enumerate(codes) for b in codes[i + 1:]]
+    flips = draw(st.lists(st.booleans(), min_size=len(pairs), max_size=len(pairs)))
+    pairs = [(b, a) if f else (a, b) for (a, b), f in zip(pairs, flips)]      # may be intransitive
+    keep = draw(st.lists(st.booleans(), min_size=len(pairs), max_size=len(pairs)))
+    kept = [p for p, k in zip(pairs, keep) if k]
+    db = PreferenceDatabase.from_pairs(kept if len(kept) >= 2 else pairs[:2])
+    ratios = sorted({Fraction(a, b) for b in range(1, 7) for a in range(b + 1)})
+    threshold = st.one_of(st.sampled_from(ratios), st.sampled_from(ratios).map(float),
+                          st.floats(0, 1))
+    return db, draw(threshold), draw(threshold), draw(st.sampled_from(OPTION_SETS))
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(databases_and_thresholds())
+def test_fast_path_equals_the_loop_oracle_on_random_databases(case):
+    db, alpha1, alpha2, overrides = case
+    slow = L.learn_structure_loop(db, alpha1, alpha2, **overrides)
+    fast = L.learn_structure(db, alpha1, alpha2, **overrides)
+    _same_structure(slow, fast)
+    codes, labels = L.alpha_phase_map(db, [alpha1], [alpha2], **overrides)
+    assert labels[codes[0, 0]] == fast.label()
