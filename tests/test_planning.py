@@ -1,4 +1,4 @@
-"""Tests of cpnet_lab.planning.core and cpnet_lab.planning.metrics: decoding, smoothing, metrics, baselines, replay."""
+"""Tests of cpnet_lab.planning: decoding, smoothing, metrics, baselines, the study, replay and figures."""
 
 import numpy as np
 import pytest
@@ -9,10 +9,11 @@ from cpnet_lab.errors import CpnetLabError, PlanningError
 from cpnet_lab.arm.kinematics import HUMAN_ARM, KR210, forward_kinematics
 from cpnet_lab.planning.metrics import (ARM_FROM_KINECT, MINIMUM_JERK_DIMENSIONLESS_JERK, MINIMUM_JERK_PEAK_TO_MEAN,
                                metrics_table, minimum_jerk, path_metrics, smooth_path, to_arm_frame)
-from cpnet_lab.planning.core import (KR210_HOME, best_ranked_baseline, check_outcome, decode_outcome, find_outcome,
+from cpnet_lab.planning import (KR210_HOME, best_ranked_baseline, check_outcome, decode_outcome, find_outcome,
                                 hamming, joint_trajectory_frame, knn_baseline, map_to_robot, replay,
                                 save_joint_trajectory)
 from cpnet_lab.rng import make_rng
+from cpnet_lab.planning import HUMAN_ARM_REST, decode_minimum_jerk
 
 TARGET = np.array([-0.05, 0.30, -0.38])   # Kinect axes, D0-relative: forward 0.38 m, up 0.30 m
 
@@ -151,7 +152,7 @@ def test_metrics_rank_a_bent_late_reach_as_less_smooth(recordings):
 
 
 def test_to_arm_frame_matches_the_documented_axes():
-    rest = forward_kinematics(HUMAN_ARM, np.zeros(6)).position
+    rest = forward_kinematics(HUMAN_ARM, HUMAN_ARM_REST).position
     forward_in_kinect = np.array([[0.0, 0.0, -0.1]])      # towards the camera = forward
     np.testing.assert_allclose(to_arm_frame(forward_in_kinect), rest + [[0.1, 0.0, 0.0]])
     np.testing.assert_allclose(to_arm_frame([[0.0, 0.2, 0.0]]), rest + [[0.0, 0.0, 0.2]])
@@ -232,14 +233,22 @@ def test_unreachable_robot_path_reports_per_waypoint(recordings):
 def test_figures_render_and_export(recordings, tmp_path, monkeypatch):
     import matplotlib.pyplot as plt
     from cpnet_lab import figures
-    from cpnet_lab.planning.core import plot_fig7, plot_joint_trajectories, plot_metrics, replay_animation
+    from cpnet_lab.planning import plot_fig7, plot_joint_trajectories, plot_metrics, replay_animation
 
     monkeypatch.setenv("CPNET_LAB_FIGURES", str(tmp_path))
     trajectories, ranks = recordings
     decoded = decode_outcome("000001111", trajectories, ranks, rate=100.0)
-    ax = plot_fig7(decoded, trajectories, names=[f"T{i}" for i in range(1, 7)])
-    assert ax.get_legend() is not None and len(ax.get_lines()) == 7
-    figures.save(ax.figure, "fig7_test")
+    smoothest = decode_minimum_jerk("000001111", decoded.points[-1], rate=100.0)
+    names = [f"T{i}" for i in (1, 10, 2, 3, 4, 5)]
+    fig7 = plot_fig7(smoothest, trajectories, names=names, rank_weighted=decoded)
+    ax = fig7.axes[0]
+    assert len(ax.get_lines()) == 8                  # six recordings, both decodings
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels[:6] == ["T1", "T2", "T3", "T4", "T5", "T10"]         # natural order, not input order
+    assert "optimum 000001111, rank-weighted" in labels and "optimum 000001111, minimum jerk" in labels
+    limits = np.array([ax.get_xlim3d(), ax.get_ylim3d(), ax.get_zlim3d()])
+    np.testing.assert_allclose(np.diff(limits, axis=1).ravel(), np.diff(limits, axis=1)[0, 0])   # equal scale
+    figures.save(fig7, "fig7_test")
     robot_run = replay(map_to_robot(decoded.path))
     arm_run = replay(decoded.path)
     fig = plot_joint_trajectories([robot_run, arm_run])
@@ -261,7 +270,7 @@ def test_figures_render_and_export(recordings, tmp_path, monkeypatch):
 from cpnet_lab.reproduction import dataset
 from cpnet_lab.recordings import simulate                                     # noqa: E402
 from cpnet_lab.errors import DataFileError                                  # noqa: E402
-from cpnet_lab.planning.core import (SIMULATED_SEED, PlanStudy, RecordedSet, plan_study,  # noqa: E402
+from cpnet_lab.planning import (SIMULATED_SEED, PlanStudy, RecordedSet, plan_study,  # noqa: E402
                                 plot_tracking_error, recorded_trajectories)
 from cpnet_lab.recordings.preprocessing import load_trajectory                        # noqa: E402
 
@@ -351,10 +360,13 @@ def test_plan_study_answers_the_claims(simulated_set):
     study = plan_study(dataset.PAPER_OPTIMUM, rec, k=3, rate=200.0)
     assert isinstance(study, PlanStudy)
     assert "".join(map(str, encode(study.decoded.points))) == dataset.PAPER_OPTIMUM
-    assert study.decoded.path.duration == pytest.approx(rec.reach_duration, abs=0.005)
+    assert study.decoded.path.duration == pytest.approx(np.median(rec.durations), abs=0.005)
+    assert study.smoothest.path.duration == study.decoded.path.duration
     np.testing.assert_allclose(np.diff(study.decoded.path.t), 1 / 200.0, rtol=1e-9)   # whole control periods
     claims = study.claims()
-    optimum_row = claims.loc["CP-net optimum (decoded)"]
+    optimum_row = claims.loc["CP-net optimum (minimum-jerk decoding)"]
+    assert claims.loc["CP-net optimum (rank-weighted decoding)", "pattern"] == dataset.PAPER_OPTIMUM
+    assert optimum_row["min_margin"] >= 0.005
     assert optimum_row["pattern"] == dataset.PAPER_OPTIMUM and optimum_row["hamming_to_optimum"] == 0
     sampled = [n for n, p in zip(rec.names, rec.patterns) if p == dataset.PAPER_OPTIMUM]
     assert study.sampled_as == tuple(sampled) and optimum_row["sampled_as"] == ", ".join(sampled)
@@ -368,7 +380,7 @@ def test_plan_study_answers_the_claims(simulated_set):
     # the straight minimum-jerk reach encodes as 000001111, with P5 exactly on its reference
     straight = claims.loc["straight minimum-jerk reach"]
     assert straight["pattern"] == "000001111" and straight["min_margin"] < 1e-12
-    assert list(study.paths) == [*rec.names, "optimum", "knn", "minimum jerk"]
+    assert list(study.paths) == [*rec.names, "optimum", "rank-weighted", "knn", "minimum jerk"]
     verdict = study.verdict()
     assert len(verdict) == 4 and ("Yes" if sampled else "No") in verdict[0]
     assert "tie" in verdict[3] and study.best_name in verdict[2]
@@ -402,9 +414,9 @@ def test_tracking_error_plot(recordings):
 
 def test_human_arm_replay_starts_at_rest_and_stays_continuous(simulated_set):
     study = plan_study(dataset.PAPER_OPTIMUM, simulated_set, rate=1000.0)
-    run = replay(study.decoded.path)
-    np.testing.assert_array_equal(run.q[0], 0.0)                   # the hanging arm, wrist at D0
-    assert run.tracking_error.max() < 1e-6
+    run = replay(study.smoothest.path)
+    np.testing.assert_array_equal(run.q[0], HUMAN_ARM_REST)        # the rest posture, wrist at D0
+    assert run.tracking_error.max() <= 1e-6
     assert run.ik.converged.mean() > 0.99 and not run.ik.restarted.any()
     assert np.abs(np.diff(run.q, axis=0)).max() < 0.01             # no branch jump between 1 ms samples
 
@@ -460,7 +472,7 @@ def test_velocity_ratio_is_nan_without_finite_limits(recordings):
 def test_metrics_plot_gives_each_highlight_its_own_colour_and_a_legend(recordings):
     import matplotlib.pyplot as plt
     from matplotlib.colors import to_hex
-    from cpnet_lab.planning.core import plot_metrics
+    from cpnet_lab.planning import plot_metrics
 
     fig = plot_metrics(_metrics_frame(), columns=("peak_to_mean_speed",), highlight=["optimum", "T1", "T4"])
     bars = {label.get_text(): to_hex(patch.get_facecolor())
@@ -473,11 +485,11 @@ def test_metrics_plot_gives_each_highlight_its_own_colour_and_a_legend(recording
 
 def test_fig7_z_label_upright_and_ticks_thinned(recordings):
     import matplotlib.pyplot as plt
-    from cpnet_lab.planning.core import plot_fig7
+    from cpnet_lab.planning import plot_fig7
 
     trajectories, ranks = recordings
     decoded = decode_outcome("000001111", trajectories, ranks, rate=100.0)
-    ax = plot_fig7(decoded, trajectories)
+    ax = plot_fig7(decode_minimum_jerk("000001111", decoded.points[-1], rate=100.0), trajectories).axes[0]
     ax.figure.canvas.draw()
     assert ax.zaxis.label.get_rotation() == 90 and not ax.zaxis.get_rotate_label(ax.zaxis.label.get_text())
     assert len(ax.xaxis.get_major_locator()()) <= 6

@@ -27,21 +27,29 @@ arm.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from math import factorial
 from typing import Mapping, Sequence
 
 import numpy as np
+from scipy.interpolate import make_interp_spline
+from scipy.signal import find_peaks
 
+from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import PlanningError
 from cpnet_lab.arm.kinematics import HUMAN_ARM, DHTable, forward_kinematics, solve_ik
 # Kinect axes (x camera-left, y up, z camera view) → shoulder frame (x forward, y left, z up) of a
 # subject facing the camera; defined once, with the camera frame, in cpnet_lab.recordings.readers.
 from cpnet_lab.recordings.readers import ARM_FROM_KINECT
+from cpnet_lab.recordings.encoding import N_POINTS, encoding_margins
 
 __all__ = [
     "TIMINGS",
     "DEFAULT_DURATION",
     "DEFAULT_RATE",
+    "MAX_SAMPLES",
+    "HUMAN_ARM_REST",
+    "PEAK_PROMINENCE",
+    "rest_posture",
+    "speed_peaks",
     "MINIMUM_JERK_PEAK_TO_MEAN",
     "MINIMUM_JERK_DIMENSIONLESS_JERK",
     "ARM_FROM_KINECT",
@@ -62,6 +70,13 @@ TIMINGS = ("minimum_jerk", "cubic")
 DEFAULT_DURATION = 3.5
 #: Sampling rate of smooth paths, Hz (the 1 kHz control rate of the replay).
 DEFAULT_RATE = 1000.0
+#: Most samples a smooth path may have (duration × rate); 2,000,000 is 33 minutes at 1 kHz.
+MAX_SAMPLES = 2_000_000
+#: Rest posture of the human arm whose wrist is D0, rad: hanging, elbow flexed 15° (a relaxed arm is
+#: never quite straight; at q3 = 0 the elbow sits on its limit and the wrist cannot move along the arm).
+HUMAN_ARM_REST = np.radians([0.0, 0.0, 15.0, 0.0, 0.0, 0.0])
+#: Speed maxima smaller than this fraction of the peak speed (in prominence) are not counted as peaks.
+PEAK_PROMINENCE = 0.02
 #: Peak speed over mean speed of a minimum-jerk reach: 1.875 (Flash & Hogan 1985).
 MINIMUM_JERK_PEAK_TO_MEAN = 1.875
 #: Dimensionless jerk sqrt(T^5 / (2 L^2) * integral |jerk|^2 dt) of a minimum-jerk reach: sqrt(360).
@@ -78,6 +93,8 @@ METRIC_CRITERIA = {
     "dimensionless_jerk": MINIMUM_JERK_DIMENSIONLESS_JERK,
     "max_deviation_from_minimum_jerk": "lower",
     "rms_deviation_from_minimum_jerk": "lower",
+    "speed_peaks": 1.0,
+    "code_margin": None,
     "joint_travel": "lower",
     "arm_reachable": None,
 }
@@ -100,6 +117,14 @@ class SmoothPath:
         The knots (start, P1..P9, target), m.
     timing : str
         The interpolant, one of :data:`TIMINGS` (or ``"straight"``).
+
+    Examples
+    --------
+    >>> path = smooth_path([[0, 0, 0], [0.1, 0.05, 0], [0.3, 0.1, 0.1]], duration=1.0, rate=100.0)
+    >>> len(path.t), path.duration, path.rate
+    (101, 1.0, 100.0)
+    >>> path.position[50].round(3).tolist()              # the middle knot at mid-time
+    [0.1, 0.05, 0.0]
     """
 
     t: np.ndarray
@@ -141,63 +166,23 @@ def _check_duration_rate(duration, rate):
             raise PlanningError(f"{label} must be a positive finite number, got {value!r}")
     if duration * rate < 10:
         raise PlanningError(f"duration * rate = {duration * rate:g} samples; need at least 10")
+    if duration * rate > MAX_SAMPLES:
+        raise PlanningError(f"duration {duration!r} s at rate {rate!r} Hz gives {duration * rate:.3g} samples, "
+                            f"over the limit MAX_SAMPLES = {MAX_SAMPLES:,} (about {MAX_SAMPLES * 96 / 2**20:.0f} MiB "
+                            "of samples); lower the rate or the duration")
 
 
-def _spline_coefficients(knot_times, points, timing):
-    """Per-segment polynomial coefficients in the local variable u = (t - t_s) / h_s.
+def _interpolant(knot_times, points, timing):
+    """The clamped interpolating spline of :func:`smooth_path` (a scipy BSpline).
 
-    ``minimum_jerk``: degree 5, continuous up to the 4th derivative, zero 1st and
-    2nd derivative at both ends; ``cubic``: degree 3, C², zero velocity at the ends.
-    Returns an array of shape (segments, degree + 1, 3).
+    ``minimum_jerk``: degree 5, C⁴ at the knots, zero velocity and acceleration
+    at both ends; ``cubic``: degree 3, C², zero velocity at both ends.
     """
-    degree = {"minimum_jerk": 5, "cubic": 3}[timing]
-    half = (degree - 1) // 2                    # boundary derivatives fixed to zero: 1..half
-    n_seg = len(knot_times) - 1
-    h = np.diff(knot_times)
-    size = n_seg * (degree + 1)
-    matrix = np.zeros((size, size))
-    rhs = np.zeros((size, points.shape[1]))
-    row = 0
-
-    def deriv_row(seg, u, k):
-        """Row giving the k-th time derivative of segment ``seg`` at local u."""
-        out = np.zeros(size)
-        for j in range(k, degree + 1):
-            out[seg * (degree + 1) + j] = factorial(j) / factorial(j - k) * u ** (j - k) / h[seg] ** k
-        return out
-
-    for s in range(n_seg):
-        matrix[row] = deriv_row(s, 0.0, 0)
-        rhs[row] = points[s]
-        row += 1
-        matrix[row] = deriv_row(s, 1.0, 0)
-        rhs[row] = points[s + 1]
-        row += 1
-    for s in range(1, n_seg):
-        for k in range(1, degree):
-            matrix[row] = deriv_row(s - 1, 1.0, k) - deriv_row(s, 0.0, k)
-            row += 1
-    for k in range(1, half + 1):
-        matrix[row] = deriv_row(0, 0.0, k)
-        row += 1
-        matrix[row] = deriv_row(n_seg - 1, 1.0, k)
-        row += 1
-    assert row == size
-    coefficients = np.linalg.solve(matrix, rhs)
-    return coefficients.reshape(n_seg, degree + 1, points.shape[1])
-
-
-def _evaluate_spline(coefficients, knot_times, t, k):
-    """k-th time derivative of the spline at times t, shape (len(t), 3)."""
-    n_seg, n_coef, _ = coefficients.shape
-    degree = n_coef - 1
-    seg = np.clip(np.searchsorted(knot_times, t, side="right") - 1, 0, n_seg - 1)
-    h = np.diff(knot_times)[seg]
-    u = (t - knot_times[seg]) / h
-    out = np.zeros((len(t), coefficients.shape[2]))
-    for j in range(k, degree + 1):
-        out += (factorial(j) / factorial(j - k) * u ** (j - k) / h ** k)[:, None] * coefficients[seg, j]
-    return out
+    zero = np.zeros(points.shape[1])
+    if timing == "minimum_jerk":
+        ends = ([(1, zero), (2, zero)], [(1, zero), (2, zero)])
+        return make_interp_spline(knot_times, points, k=5, bc_type=ends)
+    return make_interp_spline(knot_times, points, k=3, bc_type=([(1, zero)], [(1, zero)]))
 
 
 def _sample_times(duration, rate):
@@ -242,9 +227,9 @@ def smooth_path(points, duration: float = DEFAULT_DURATION, rate: float = DEFAUL
     if timing not in TIMINGS:
         raise PlanningError(f"timing must be one of {TIMINGS}, got {timing!r}")
     knots = np.linspace(0.0, float(duration), points.shape[0])
-    coefficients = _spline_coefficients(knots, points, timing)
+    spline = _interpolant(knots, points, timing)
     t = _sample_times(float(duration), float(rate))
-    derivatives = [_evaluate_spline(coefficients, knots, t, k) for k in range(4)]
+    derivatives = [spline(t, nu=k) for k in range(4)]
     return SmoothPath(t, *derivatives, knot_times=knots, points=points, timing=timing)
 
 
@@ -264,6 +249,12 @@ def minimum_jerk(start, target, duration: float = DEFAULT_DURATION, rate: float 
     -------
     SmoothPath
         With ``timing="straight"`` and the 11 knots at equal times on it.
+
+    Examples
+    --------
+    >>> reach = minimum_jerk([0, 0, 0], [0.3, 0.0, 0.4], duration=2.0)
+    >>> round(path_metrics(reach, arm=None)["dimensionless_jerk"] ** 2, 3)     # sqrt(360) for this reach
+    360.0
     """
     ends = _check_points(np.array([start, target], dtype=float), "start and target")
     _check_duration_rate(duration, rate)
@@ -286,11 +277,30 @@ def minimum_jerk(start, target, duration: float = DEFAULT_DURATION, rate: float 
                       shape[3][:, None] * delta, knot_times=knots, points=points, timing="straight")
 
 
-def to_arm_frame(positions, dh_table: DHTable = HUMAN_ARM, rotation=ARM_FROM_KINECT) -> np.ndarray:
+def rest_posture(dh_table: DHTable = HUMAN_ARM) -> np.ndarray:
+    """The arm's rest configuration whose wrist is D0, rad, shape (nq,).
+
+    :data:`HUMAN_ARM_REST` for :data:`~cpnet_lab.arm.kinematics.HUMAN_ARM`, otherwise q = 0 clipped
+    to the joint limits.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.degrees(rest_posture()).round(1).tolist()
+    [0.0, 0.0, 15.0, 0.0, 0.0, 0.0]
+    """
+    if not isinstance(dh_table, DHTable):
+        raise PlanningError(f"rest_posture needs a DHTable, got {type(dh_table).__name__}")
+    if dh_table is HUMAN_ARM:
+        return HUMAN_ARM_REST.copy()
+    return np.clip(np.zeros(dh_table.nq), dh_table.lower, dh_table.upper)
+
+
+def to_arm_frame(positions, dh_table: DHTable = HUMAN_ARM, rotation=ARM_FROM_KINECT, rest=None) -> np.ndarray:
     """Place D0-relative Kinect-axis wrist positions in the arm's shoulder frame.
 
-    ``p_arm = D0_arm + rotation @ d`` with ``D0_arm`` the wrist of the hanging
-    arm (all joints at 0), the rest pose of §2.3.
+    ``p_arm = D0_arm + rotation @ d`` with ``D0_arm`` the wrist of the arm at
+    its rest posture (:func:`rest_posture`), the rest pose of §2.3.
 
     Parameters
     ----------
@@ -300,22 +310,56 @@ def to_arm_frame(positions, dh_table: DHTable = HUMAN_ARM, rotation=ARM_FROM_KIN
         The arm (default :data:`~cpnet_lab.arm.kinematics.HUMAN_ARM`).
     rotation : array_like, shape (3, 3), optional
         Kinect axes to the shoulder frame (default :data:`ARM_FROM_KINECT`).
+    rest : array_like, shape (nq,), optional
+        Rest configuration whose wrist is D0 (default :func:`rest_posture`).
 
     Returns
     -------
     numpy.ndarray, shape (M, 3)
+
+    Examples
+    --------
+    >>> to_arm_frame([[0.0, 0.0, 0.0]]).round(3).tolist()     # D0: the wrist at rest, shoulder frame
+    [[0.07, -0.0, -0.544]]
     """
     positions = _check_points(np.atleast_2d(np.asarray(positions, dtype=float)), "positions", minimum=1)
     rotation = np.asarray(rotation, dtype=float)
     if rotation.shape != (3, 3) or np.abs(rotation.T @ rotation - np.eye(3)).max() > 1e-9 \
             or np.linalg.det(rotation) < 0:
         raise PlanningError("rotation must be a 3x3 rotation matrix")
-    rest = forward_kinematics(dh_table, np.zeros(dh_table.nq)).position
-    return rest + positions @ rotation.T
+    rest = rest_posture(dh_table) if rest is None else rest
+    wrist = forward_kinematics(dh_table, rest, enforce_limits=True).position
+    return wrist + positions @ rotation.T
+
+
+def speed_peaks(path: "SmoothPath", prominence: float = PEAK_PROMINENCE) -> int:
+    """Number of maxima of the speed profile (a human reach has one, Flash & Hogan 1985).
+
+    A maximum counts when its prominence (``scipy.signal.find_peaks``) is at
+    least ``prominence`` times the peak speed, so sampling noise is not a peak.
+
+    Examples
+    --------
+    >>> speed_peaks(minimum_jerk([0, 0, 0], [0.3, 0.0, 0.2]))
+    1
+    """
+    if not isinstance(path, SmoothPath):
+        raise PlanningError(f"speed_peaks needs a SmoothPath, got {type(path).__name__}")
+    speed = _norms(path.velocity)
+    padded = np.r_[0.0, speed, 0.0]           # a maximum at an end sample still counts
+    peaks, _ = find_peaks(padded, prominence=float(prominence) * speed.max())
+    return int(len(peaks))
 
 
 def _norms(array):
     return np.linalg.norm(array, axis=1)
+
+
+def _code_margin(points) -> float:
+    """Smallest distance of a passing point from its Fig. 5 reference, m (NaN unless 11 points)."""
+    if points.shape != (N_POINTS, 3) or np.linalg.norm(points[-1] - points[0]) <= 1e-9:
+        return float("nan")
+    return float(np.abs(encoding_margins(points - points[0])).min())
 
 
 def _integrate(values, t):
@@ -351,6 +395,10 @@ def path_metrics(path: SmoothPath, arm: DHTable | None = HUMAN_ARM, arm_rate: fl
         ``max_deviation_from_minimum_jerk`` and
         ``rms_deviation_from_minimum_jerk`` (m, from the straight minimum-jerk
         reach to the same target in the same time, sample by sample),
+        ``speed_peaks`` (:func:`speed_peaks`, 1 for a human reach),
+        ``code_margin`` (m, the smallest distance of a knot P1..P9 from its
+        Fig. 5 reference: how close the path's code is to flipping; NaN
+        unless the path has 11 knots),
         ``joint_travel`` (rad, Σ_j ∫|dq_j/dt| dt of the arm following the
         wrist path) and ``arm_reachable`` (fraction of subsampled waypoints the
         arm IK reached within 1e-6 m).
@@ -377,6 +425,8 @@ def path_metrics(path: SmoothPath, arm: DHTable | None = HUMAN_ARM, arm_rate: fl
         "dimensionless_jerk": float(np.sqrt(duration**5 / (2 * length**2) * jerk_integral)),
         "max_deviation_from_minimum_jerk": float(deviation.max()),
         "rms_deviation_from_minimum_jerk": float(np.sqrt(np.mean(deviation**2))),
+        "speed_peaks": speed_peaks(path),
+        "code_margin": _code_margin(path.points),
         "joint_travel": float("nan"),
         "arm_reachable": float("nan"),
     }
@@ -384,7 +434,7 @@ def path_metrics(path: SmoothPath, arm: DHTable | None = HUMAN_ARM, arm_rate: fl
         step = max(1, int(round(path.rate / arm_rate)))
         index = np.unique(np.r_[np.arange(0, len(t), step), len(t) - 1])
         wrist = to_arm_frame(position[index], arm, rotation)
-        ik = solve_ik(arm, wrist, tol=1e-7, restarts=0)
+        ik = solve_ik(arm, wrist, q0=rest_posture(arm), tol=1e-7, restarts=0)
         out["joint_travel"] = float(np.abs(np.diff(ik.q, axis=0)).sum())
         out["arm_reachable"] = float(np.mean(ik.position_error <= 1e-6))
     return out
@@ -521,3 +571,24 @@ def rank_sentence(ranks, candidate: str = "the optimum") -> str:
     return (f"Ranked against {out_of - 1} other paths (1 = best of {out_of}), {candidate} ranks {parts}; "
             f"it is in the top half (rank <= {half}) on {better} of {len(ranked)} ranked metrics and "
             f"first on {first}.")
+
+
+# --- Errata ----------------------------------------------------------------------------------------
+
+ERRATA = (
+    Erratum(
+        key="planning-timing",
+        where="§2.3 ('All movements started at zero velocity and ended at the target at zero "
+              "velocity. Every grasping motion remains three or four seconds'), §4",
+        kind="reconstruction",
+        paper="No continuous path or timing is given for the planned trajectory.",
+        ours="The 11 points are knots at equal times over T (plan_study: the median duration of the "
+             "detected recorded reaches, each recording timed by its own; DEFAULT_DURATION when none is "
+             "given; the recordings are resampled uniformly in time), joined by the minimum-jerk "
+             "interpolant through via-points (scipy.interpolate.make_interp_spline, degree 5, C⁴, zero "
+             "velocity and acceleration at both ends; Flash & Hogan 1985), sampled at 1 kHz. Option "
+             "timing='cubic' (C² clamped cubic).",
+        why="Minimum jerk is the standard model of human reaching; equal knot times reproduce the "
+            "time-uniform resampling, so resampling the smooth path returns the 11 points.",
+    ),
+)

@@ -1,0 +1,339 @@
+"""The decoded path on a robot: placing it in the KR210's workspace and replaying it by IK (§4).
+
+Contribution 3 of the paper sends "the human-like trajectory ... to the robots as the control order".
+:func:`map_to_robot` places a D0-relative wrist path in a robot's workspace; :func:`replay` solves the
+IK at the path's sampling (control) rate with a solver given as a parameter;
+:func:`joint_trajectory_frame` / :func:`save_joint_trajectory` write the joint trajectory.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from cpnet_lab import paths
+from cpnet_lab.arm import HUMAN_ARM, KR210, DHTable, IKResult, forward_kinematics, manipulability, solve_ik
+from cpnet_lab.errata import Erratum
+from cpnet_lab.errors import PlanningError
+from cpnet_lab.planning.metrics import ARM_FROM_KINECT, SmoothPath, rest_posture, to_arm_frame
+
+__all__ = ["START_WINDOW", "KR210_HOME", "RobotPath", "map_to_robot", "Replay", "replay", "joint_trajectory_frame",
+           "save_joint_trajectory", "ERRATA"]
+
+#: Start window of :meth:`Replay.start_spike_ratio`, s.
+START_WINDOW = 0.020
+
+#: KR210 home configuration of the replay, rad: shoulder forward 34°, forearm at right angles to the
+#: upper arm, wrist bent 69° (far from the wrist singularity q5 = 0 and the stretched elbow); the
+#: gripper is then at (2.19, 0, 0.60) m, low in front of the robot, with room forward and up.
+KR210_HOME = np.array([0.0, 0.6, 0.0, 0.0, 1.2, 0.0])
+
+
+@dataclass(frozen=True)
+class RobotPath:
+    """A wrist path placed in a robot's workspace.
+
+    Attributes
+    ----------
+    t : numpy.ndarray, shape (M,)
+        s.
+    poses : numpy.ndarray, shape (M, 4, 4)
+        Target end-effector poses in the robot base frame (m).
+    scale : float
+    home : numpy.ndarray, shape (nq,)
+        Configuration whose end-effector pose anchors the path (its position is
+        the anchor point's, its orientation the constant tool orientation).
+    dh_table : DHTable
+    """
+
+    t: np.ndarray
+    poses: np.ndarray
+    scale: float
+    home: np.ndarray
+    dh_table: DHTable = field(default=KR210)
+
+    @property
+    def positions(self) -> np.ndarray:
+        """Target positions, shape (M, 3), m."""
+        return self.poses[:, :3, 3]
+
+
+def map_to_robot(path: SmoothPath, dh_table: DHTable = KR210, scale: float = 2.0, home=None,
+                 rotation=ARM_FROM_KINECT, anchor: str = "centre") -> RobotPath:
+    """Scale and place a D0-relative wrist path in a robot's workspace, orientation held constant.
+
+    ``p(t) = p_home + scale * rotation @ (d(t) - d_anchor)``, ``R(t) = R_home``,
+    where ``(R_home, p_home)`` is the end-effector pose at ``home`` and
+    ``d_anchor`` the midpoint of start and target (``anchor="centre"``, so the
+    motion stays around the well-conditioned home pose) or the start
+    (``anchor="start"``).
+
+    Parameters
+    ----------
+    path : SmoothPath
+        Wrist path (m, D0-relative, Kinect axes).
+    dh_table : DHTable, optional
+        The robot (default :data:`~cpnet_lab.arm.kinematics.KR210`).
+    scale : float, optional
+        Positive scale factor of the human path.
+    home : array_like, shape (nq,), optional
+        Default :data:`KR210_HOME` for the KR210, mid-range otherwise.
+    rotation : array_like, shape (3, 3), optional
+        Kinect axes to robot base axes (default: the robot faces the way the subject faces).
+    anchor : {"centre", "start"}, optional
+        Which point of the human path is placed at the home position.
+
+    Returns
+    -------
+    RobotPath
+    """
+    if anchor not in ("centre", "start"):
+        raise PlanningError(f"anchor must be 'centre' or 'start', got {anchor!r}")
+    if not isinstance(path, SmoothPath):
+        raise PlanningError(f"map_to_robot needs a SmoothPath, got {type(path).__name__}")
+    if isinstance(scale, bool) or not isinstance(scale, (int, float, np.floating)) or not np.isfinite(scale) \
+            or scale <= 0:
+        raise PlanningError(f"scale must be a positive number, got {scale!r}")
+    if home is None:
+        home = KR210_HOME if dh_table is KR210 else 0.5 * (dh_table.lower + dh_table.upper)
+    home = np.array(home, dtype=float)
+    pose_home = forward_kinematics(dh_table, home, enforce_limits=True).end_effector
+    rotation = np.asarray(rotation, dtype=float)
+    if rotation.shape != (3, 3) or np.abs(rotation.T @ rotation - np.eye(3)).max() > 1e-9:
+        raise PlanningError("rotation must be a 3x3 rotation matrix")
+    origin = path.position[0] if anchor == "start" else 0.5 * (path.position[0] + path.position[-1])
+    offsets = path.position - origin
+    poses = np.repeat(pose_home[None], len(path.t), axis=0)
+    poses[:, :3, 3] = pose_home[:3, 3] + float(scale) * offsets @ rotation.T
+    return RobotPath(path.t.copy(), poses, float(scale), home, dh_table)
+
+
+@dataclass(frozen=True)
+class Replay:
+    """Joint-space replay of a path at the control rate.
+
+    Attributes
+    ----------
+    t : numpy.ndarray, shape (M,)
+        s.
+    q, qd : numpy.ndarray, shape (M, nq)
+        Joint angles (rad) and velocities (rad/s, central differences).
+    targets : numpy.ndarray, shape (M, 3)
+        Commanded end-effector positions, m.
+    tracking_error : numpy.ndarray, shape (M,)
+        Distance between commanded and reached (forward kinematics) positions, m.
+    orientation_error : numpy.ndarray, shape (M,)
+        rad, NaN for position-only replays.
+    manipulability : numpy.ndarray, shape (M,)
+        Yoshikawa manipulability along the path (full Jacobian for full-pose
+        replays, translational part for position-only).
+    velocity_ratio : numpy.ndarray, shape (nq,)
+        Peak |qd| over each joint's speed limit (NaN when no finite limit is defined).
+    ik : IKResult
+    dh_table : DHTable
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    targets: np.ndarray
+    tracking_error: np.ndarray
+    orientation_error: np.ndarray
+    manipulability: np.ndarray
+    velocity_ratio: np.ndarray
+    ik: IKResult
+    dh_table: DHTable
+
+    @property
+    def rate(self) -> float:
+        """Control rate, Hz."""
+        return float((len(self.t) - 1) / (self.t[-1] - self.t[0]))
+
+    def joint_speed(self) -> np.ndarray:
+        """Euclidean norm of the joint velocity vector at each sample, rad/s, shape (M,)."""
+        return np.linalg.norm(self.qd, axis=1)
+
+    def start_spike_ratio(self, window: float = START_WINDOW) -> float:
+        """Peak joint speed in the first ``window`` seconds over the replay's peak joint speed.
+
+        A start from rest gives a small ratio; a start at a singularity gives a spike near 1.
+        """
+        speed = self.joint_speed()
+        early = self.t - self.t[0] <= float(window)
+        return float(speed[early].max() / speed.max()) if speed.max() > 0 else 0.0
+
+    def velocity_fractions(self):
+        """Peak |qd| of each joint as a fraction of its speed limit (NaN where none is defined).
+
+        Returns
+        -------
+        pandas.Series
+            Indexed by joint name.
+        """
+        import pandas as pd
+
+        return pd.Series(self.velocity_ratio, index=list(self.dh_table.joint_names), name=self.dh_table.name)
+
+    def summary(self) -> dict:
+        """``converged`` (fraction), ``max_tracking_error`` and ``first_ms_tracking_error`` (m, over all
+        samples and the first millisecond), ``start_spike_ratio`` (:meth:`start_spike_ratio`),
+        ``min_manipulability``, ``max_velocity_ratio`` (NaN when no joint has a finite speed limit;
+        ``velocity_limits`` then says "no limit defined"), ``rate`` (Hz), ``duration`` (s)."""
+        limited = np.isfinite(self.velocity_ratio)
+        first_ms = self.t - self.t[0] <= 1e-3
+        return {
+            "arm": self.dh_table.name,
+            "waypoints": int(len(self.t)),
+            "rate": self.rate,
+            "duration": float(self.t[-1] - self.t[0]),
+            "converged": float(np.mean(self.ik.converged)),
+            "max_tracking_error": float(self.tracking_error.max()),
+            "first_ms_tracking_error": float(self.tracking_error[first_ms].max()),
+            "max_orientation_error": (float(np.nanmax(self.orientation_error))
+                                      if not np.all(np.isnan(self.orientation_error)) else float("nan")),
+            "start_spike_ratio": self.start_spike_ratio(),
+            "min_manipulability": float(self.manipulability.min()),
+            "max_velocity_ratio": float(self.velocity_ratio[limited].max()) if limited.any() else float("nan"),
+            "velocity_limits": ("no limit defined" if not limited.any() else
+                                "all joints" if limited.all() else f"{int(limited.sum())} joints"),
+        }
+
+    def convergence_message(self) -> str:
+        """One sentence on IK convergence that agrees with the tracking error it reports."""
+        missed = np.flatnonzero(~self.ik.converged)
+        worst = float(self.tracking_error.max())
+        if not missed.size:
+            return (f"{self.dh_table.name}: all {len(self.t)} waypoints converged; largest tracking error "
+                    f"{worst:.2g} m.")
+        within = float(self.tracking_error[missed].max())
+        return (f"{self.dh_table.name}: {missed.size} of {len(self.t)} waypoints missed the solver tolerance "
+                f"(samples {missed[:6].tolist()}{' …' if missed.size > 6 else ''}); their tracking error is at "
+                f"most {within:.2g} m, the largest over the path {worst:.2g} m.")
+
+
+def replay(path, dh_table: DHTable | None = None, q0=None, rotation=ARM_FROM_KINECT, *, solver=solve_ik,
+           **ik_options) -> Replay:
+    """Solve the IK of a path at its sampling (control) rate.
+
+    Parameters
+    ----------
+    path : RobotPath or SmoothPath
+        A :class:`RobotPath` is replayed in full pose on its robot; a
+        :class:`SmoothPath` (D0-relative wrist path) by wrist position on the
+        human arm (placed by :func:`cpnet_lab.planning.metrics.to_arm_frame`).
+    dh_table : DHTable, optional
+        For a SmoothPath: the arm, default :data:`~cpnet_lab.arm.kinematics.HUMAN_ARM`.
+    q0 : array_like, shape (nq,), optional
+        Start configuration (default the RobotPath's ``home``; for the arm its
+        rest posture :func:`~cpnet_lab.planning.metrics.rest_posture`, whose wrist is D0).
+    rotation : array_like, shape (3, 3), optional
+        For a SmoothPath, see :func:`cpnet_lab.planning.metrics.to_arm_frame`.
+    solver : callable, optional
+        ``solver(dh_table, targets, q0=..., **ik_options) -> IKResult`` (default
+        :func:`cpnet_lab.arm.solve_ik`, damped least squares; a closed-form solver
+        with the same signature can be passed).
+    **ik_options
+        Passed to the solver.  For :func:`~cpnet_lab.arm.solve_ik`, ``restarts``
+        defaults to 0 here: a random restart may land on another IK branch,
+        and a joint trajectory that jumps between 1 ms samples is no control
+        order; a waypoint the warm-started solve misses is reported in
+        ``ik.converged`` (and ``tracking_error``) instead.
+
+    Notes
+    -----
+    The human arm starts from its rest posture with the elbow flexed 15°
+    (:data:`~cpnet_lab.planning.metrics.HUMAN_ARM_REST`), not from the straight
+    hanging arm: at q3 = 0 the elbow sits on its limit at a singularity, the
+    wrist cannot move along the arm, and the first milliseconds of a reach
+    would be tracked badly with a joint-speed spike.
+
+    Returns
+    -------
+    Replay
+
+    Examples
+    --------
+    >>> from cpnet_lab.planning import minimum_jerk
+    >>> run = replay(minimum_jerk([0, 0, 0], [-0.05, 0.3, -0.38], duration=1.0, rate=100.0))
+    >>> bool(run.tracking_error.max() <= 1e-6), run.start_spike_ratio() < 0.2
+    (True, True)
+    """
+    if isinstance(path, RobotPath):
+        table = path.dh_table
+        targets = path.poses
+        q0 = path.home if q0 is None else q0
+        part = "full"
+    elif isinstance(path, SmoothPath):
+        table = HUMAN_ARM if dh_table is None else dh_table
+        targets = to_arm_frame(path.position, table, rotation)
+        q0 = rest_posture(table) if q0 is None else q0
+        part = "position"
+    else:
+        raise PlanningError(f"replay needs a RobotPath or a SmoothPath, got {type(path).__name__}")
+    if not callable(solver):
+        raise PlanningError(f"solver must be callable like cpnet_lab.arm.solve_ik, got {solver!r}")
+    if solver is solve_ik:
+        ik_options.setdefault("restarts", 0)
+    result = solver(table, targets, q0=q0, **ik_options)
+    t = path.t
+    qd = np.gradient(result.q, t, axis=0)
+    reached = forward_kinematics(table, result.q).position
+    commanded = targets[:, :3, 3] if targets.ndim == 3 else targets
+    limits = table.velocity_limits
+    finite = np.isfinite(limits)
+    ratio = np.full(table.nq, np.nan)
+    ratio[finite] = np.abs(qd).max(axis=0)[finite] / limits[finite]
+    return Replay(t.copy(), result.q, qd, commanded.copy(), np.linalg.norm(reached - commanded, axis=1),
+                  result.orientation_error, manipulability(table, result.q, part=part), ratio, result, table)
+
+
+def joint_trajectory_frame(run: Replay):
+    """The replay as a table: ``t`` (s), joint angles ``q1..`` (rad), velocities ``qd1..`` (rad/s),
+    commanded position ``x, y, z`` (m) and ``tracking_error`` (m)."""
+    import pandas as pd
+
+    names = run.dh_table.joint_names
+    data = {"t": run.t}
+    data.update({name: run.q[:, j] for j, name in enumerate(names)})
+    data.update({f"{name}d": run.qd[:, j] for j, name in enumerate(names)})
+    data.update({"x": run.targets[:, 0], "y": run.targets[:, 1], "z": run.targets[:, 2],
+                 "tracking_error": run.tracking_error})
+    return pd.DataFrame(data)
+
+
+def save_joint_trajectory(run: Replay, name: str):
+    """Write :func:`joint_trajectory_frame` to ``data/derived/<name>.csv`` (9 significant digits).
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    import re
+
+    if not isinstance(name, str) or not re.match(r"^[A-Za-z0-9][A-Za-z0-9_\-]*$", name):
+        raise PlanningError(f"file name {name!r} must be letters, digits, '_' or '-' (no path, no extension)")
+    target = paths.ensure_dir(paths.derived_dir()) / f"{name}.csv"
+    joint_trajectory_frame(run).to_csv(target, index=False, float_format="%.9g", lineterminator="\n")
+    return target
+
+
+# --- Errata ----------------------------------------------------------------------------------------
+
+ERRATA = (
+    Erratum(
+        key="planning-robot-mapping",
+        where="§4 and contribution 3 ('Sending the human-like trajectory … to the robots as the "
+              "control order')",
+        kind="reconstruction",
+        paper="No mapping from the human wrist to the KR210 workspace, no orientation, no control rate.",
+        ours="map_to_robot: p_robot = p_home + scale · R · (d - d_mid) with R = ARM_FROM_KINECT (the robot "
+             "faces the way the subject faces), scale 2.0, d_mid the midpoint of start and target, p_home "
+             "the gripper position at KR210_HOME; the "
+             "tool orientation is held at KR210_HOME's. Replay at 1 kHz by full-pose IK warm-started at "
+             "KR210_HOME; minimum manipulability along the path is reported. The human arm replays the wrist "
+             "position from a rest posture with the elbow flexed 15° (HUMAN_ARM_REST), whose wrist is D0.",
+        why="A scale near the KR210/human reach ratio keeps the motion's shape; the home configuration "
+            "is far from the KR210's wrist (q5 = 0), elbow and shoulder singularities.",
+    ),
+)
