@@ -46,7 +46,7 @@ from cpnet_lab.planning.decoding import check_outcome
 from cpnet_lab.planning.metrics import DEFAULT_DURATION, DEFAULT_RATE, SmoothPath, _check_duration_rate, smooth_path
 from cpnet_lab.recordings.encoding import N_BITS, N_POINTS, encode
 
-__all__ = ["DEFAULT_MARGIN", "MARGIN_GUARD", "MAX_CUTS", "JerkDecoding", "decode_minimum_jerk",
+__all__ = ["DEFAULT_MARGIN", "MARGIN_GUARD", "MAX_CUTS", "SOLVERS", "JerkDecoding", "decode_minimum_jerk",
            "decode_all_codes", "jerk_objective", "ERRATA"]
 
 #: Least distance of a passing point from its reference, m (Fig. 5 codes of decoded paths).
@@ -262,6 +262,41 @@ def _solve(bits, problem):
     return None, MAX_CUTS, f"cone constraints still violated after MAX_CUTS = {MAX_CUTS} cutting planes"
 
 
+def _solve_slsqp(bits, problem):
+    """The same problem by scipy's SLSQP with the exact cones ``(r_i − m)² − |P_i|² >= 0`` (a cross-check)."""
+    from scipy.optimize import minimize
+
+    ones, zeros = np.flatnonzero(bits == 1), np.flatnonzero(bits == 0)
+    u, r, m = problem.direction, problem.reference, problem.margin
+    constraints = []
+    if ones.size:
+        rows = np.array([_row(i, u) for i in ones])
+        bounds = r[ones] + m
+        constraints.append({"type": "ineq", "fun": lambda z: rows @ z - bounds, "jac": lambda z: rows})
+    if zeros.size:
+        radii = r[zeros] - m
+
+        def cones(z):
+            return radii**2 - np.sum(z.reshape(N_BITS, 3)[zeros] ** 2, axis=1)
+
+        def cone_jacobian(z):
+            return np.array([_row(i, -2.0 * z[3 * i:3 * i + 3]) for i in zeros])
+
+        constraints.append({"type": "ineq", "fun": cones, "jac": cone_jacobian})
+    start = np.outer(r, u).ravel()
+    result = minimize(lambda z: 0.5 * z @ problem.hessian @ z + problem.linear @ z, start,
+                      jac=lambda z: problem.hessian @ z + problem.linear, constraints=constraints,
+                      method="SLSQP", options={"ftol": 1e-14, "maxiter": 300})
+    if not result.success:
+        return None, 0, f"SLSQP stopped: {result.message}"
+    return result.x.reshape(N_BITS, 3), 0, ""
+
+
+_SOLVERS = {"proxsuite": _solve, "slsqp": _solve_slsqp}
+#: Solvers of :func:`decode_minimum_jerk`: ProxQP with cutting planes (default) or scipy's SLSQP.
+SOLVERS = tuple(_SOLVERS)
+
+
 def _finish(bits, x, problem):
     """Move passing points onto their constraint sets exactly (a change below the solver tolerance)."""
     u, r, m = problem.direction, problem.reference, problem.margin
@@ -275,13 +310,13 @@ def _finish(bits, x, problem):
     return x
 
 
-def _decode(bits, target, duration, margin, problem, rate):
+def _decode(bits, target, duration, margin, problem, rate, solver="proxsuite"):
     code = "".join(map(str, bits))
     nan_points = np.full((N_POINTS, 3), np.nan)
     reason = _infeasible_reason(bits, problem, margin)
     if reason:
         return JerkDecoding(code, "infeasible", reason, nan_points, None, duration, margin, np.nan, np.nan, 0)
-    x, cuts, failure = _solve(bits, problem)
+    x, cuts, failure = _SOLVERS[solver](bits, problem)
     if failure:
         return JerkDecoding(code, "not converged", failure, nan_points, None, duration, margin, np.nan, np.nan, cuts)
     x = _finish(bits, x, problem)
@@ -297,7 +332,9 @@ def _decode(bits, target, duration, margin, problem, rate):
     return JerkDecoding(code, "optimal", "", points, path, duration, margin, float(achieved), objective, cuts)
 
 
-def _check_common(target, duration, margin, rate):
+def _check_common(target, duration, margin, rate, solver):
+    if solver not in _SOLVERS:
+        raise PlanningError(f"solver must be one of {SOLVERS}, got {solver!r}")
     target = _check_target(target)
     margin = _check_margin(margin)
     _check_duration_rate(duration, DEFAULT_RATE if rate is None else rate)
@@ -305,7 +342,8 @@ def _check_common(target, duration, margin, rate):
 
 
 def decode_minimum_jerk(outcome, target, duration: float = DEFAULT_DURATION, *, margin: float = DEFAULT_MARGIN,
-                        rate: float = DEFAULT_RATE, mean_shape=None, shape_weight: float = 0.0) -> JerkDecoding:
+                        rate: float = DEFAULT_RATE, mean_shape=None, shape_weight: float = 0.0,
+                        solver: str = "proxsuite") -> JerkDecoding:
     """The minimum-jerk reach from D0 to ``target`` whose Fig. 5 code is ``outcome``.
 
     Minimises ``T⁵ / (2 D²) ∫|jerk|² dt + shape_weight · mean_i |P_i − M_i|² / D²``
@@ -330,6 +368,9 @@ def decode_minimum_jerk(outcome, target, duration: float = DEFAULT_DURATION, *, 
     shape_weight : float, optional
         Weight of the pull (0: smoothest path; 1e3 to 1e5: visibly towards the
         mean shape; the straight minimum-jerk reach scores 360 on the jerk term).
+    solver : {"proxsuite", "slsqp"}, optional
+        ProxQP (dense) with cutting planes on the cones, or scipy's SLSQP with
+        the exact cones (about 30 times slower; kept as a cross-check).
 
     Returns
     -------
@@ -349,21 +390,22 @@ def decode_minimum_jerk(outcome, target, duration: float = DEFAULT_DURATION, *, 
     (301, True)
     """
     bits = check_outcome(outcome)
-    target, duration, margin = _check_common(target, duration, margin, rate)
+    target, duration, margin = _check_common(target, duration, margin, rate, solver)
     problem = _problem(target, margin, mean_shape, shape_weight)
-    result = _decode(bits, target, duration, margin, problem, rate)
+    result = _decode(bits, target, duration, margin, problem, rate, solver)
     if not result.feasible:
         raise PlanningError(f"code {result.code} at margin {margin:g} m: {result.status} — {result.reason}")
     return result
 
 
 def decode_all_codes(target, duration: float = DEFAULT_DURATION, *, margin: float = DEFAULT_MARGIN,
-                     rate: float | None = None, mean_shape=None, shape_weight: float = 0.0) -> dict:
+                     rate: float | None = None, mean_shape=None, shape_weight: float = 0.0,
+                     solver: str = "proxsuite") -> dict:
     """:func:`decode_minimum_jerk` for all 512 codes, with a per-code status instead of errors.
 
     Parameters
     ----------
-    target, duration, margin, mean_shape, shape_weight
+    target, duration, margin, mean_shape, shape_weight, solver
         As :func:`decode_minimum_jerk`.
     rate : float or None, optional
         Sampling rate of each path, Hz; None (default) leaves ``path`` None
@@ -383,11 +425,11 @@ def decode_all_codes(target, duration: float = DEFAULT_DURATION, *, margin: floa
     >>> codes["000000000"].status, sum(c.feasible for c in codes.values())
     ('infeasible', 256)
     """
-    target, duration, margin = _check_common(target, duration, margin, rate)
+    target, duration, margin = _check_common(target, duration, margin, rate, solver)
     problem = _problem(target, margin, mean_shape, shape_weight)
     out = {}
     for bits in itertools.product((0, 1), repeat=N_BITS):
-        result = _decode(np.array(bits), target, duration, margin, problem, rate)
+        result = _decode(np.array(bits), target, duration, margin, problem, rate, solver)
         out[result.code] = result
     return out
 
