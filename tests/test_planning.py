@@ -90,7 +90,7 @@ def test_inputs_not_mutated(recordings):
 
 @pytest.mark.parametrize("outcome, fragment", [
     ("00000111", "9 digits"), ([0, 0, 0, 0, 0, 1, 1, 1], "9 values"), ([0, 0, 0, 0, 0, 1, 1, 1, 2], "only 0 and 1"),
-    ([0, 0, 0, 0, 0, 1, 1, 1, np.nan], "only 0 and 1"), ("00000111x", "9 digits"), ([["a"]], "numeric"),
+    ([0, 0, 0, 0, 0, 1, 1, 1, np.nan], "only 0 and 1"), ("00000111x", "9 digits"), ([["a"]], "not booleans or strings"),
 ])
 def test_bad_outcomes(recordings, outcome, fragment):
     with pytest.raises(PlanningError, match=fragment):
@@ -494,3 +494,188 @@ def test_fig7_z_label_upright_and_ticks_thinned(recordings):
     assert ax.zaxis.label.get_rotation() == 90 and not ax.zaxis.get_rotate_label(ax.zaxis.label.get_text())
     assert len(ax.xaxis.get_major_locator()()) <= 6
     plt.close("all")
+
+
+# --- minimum-jerk decoding, human-likeness and clean replays ---------------------------------------
+
+from fractions import Fraction                                                    # noqa: E402
+
+from cpnet_lab.planning import (JERK_RATIO_LIMIT, START_WINDOW, decode_all_codes,  # noqa: E402
+                                jerk_objective, optimal_trajectory_frame, save_optimal_trajectory, speed_peaks)
+
+
+@pytest.fixture(scope="module")
+def all_codes():
+    return decode_all_codes(TARGET, 3.0)
+
+
+def test_every_code_decodes_to_a_path_that_encodes_back(all_codes):
+    assert len(all_codes) == 512 and list(all_codes)[0] == "000000000"
+    assert all(c.feasible for c in all_codes.values())       # at 5 mm every code is feasible here
+    distance = np.linalg.norm(TARGET)
+    for code, result in all_codes.items():
+        assert "".join(map(str, encode(result.points))) == code
+        gaps = np.linalg.norm(result.points[1:-1], axis=1) - np.arange(1, 10) / 10 * distance
+        assert np.abs(gaps).min() >= 0.005 and result.achieved_margin >= 0.005
+        np.testing.assert_array_equal(result.points[0], 0.0)
+        np.testing.assert_array_equal(result.points[-1], TARGET)
+
+
+def test_decoded_path_is_at_rest_and_passes_its_points_at_equal_times(all_codes):
+    path = all_codes["101010101"].smooth(rate=1000.0)
+    index = np.searchsorted(path.t, path.knot_times)
+    np.testing.assert_allclose(path.position[index], all_codes["101010101"].points, atol=1e-12)
+    assert np.abs(path.velocity[[0, -1]]).max() < 1e-9 and np.abs(path.acceleration[[0, -1]]).max() < 1e-9
+
+
+def test_without_shape_pull_the_decoding_is_straight_and_the_straight_reach_is_its_lower_bound(all_codes):
+    u = TARGET / np.linalg.norm(TARGET)
+    for result in list(all_codes.values())[::37]:
+        off_line = result.points - np.outer(result.points @ u, u)
+        assert np.abs(off_line).max() < 1e-9                     # symmetric problem: on the line D0→target
+        assert result.objective >= 360.0 - 1e-6
+    s = lambda tau: 10 * tau**3 - 15 * tau**4 + 6 * tau**5      # noqa: E731
+    straight = s(np.linspace(0, 1, 11))[:, None] * TARGET
+    assert jerk_objective(straight) == pytest.approx(360.0, abs=1e-6)
+    assert all_codes["000001111"].objective == pytest.approx(jerk_objective(all_codes["000001111"].points))
+
+
+def test_decoding_is_optimal_among_feasible_perturbations(all_codes):
+    rng = make_rng(3)
+    for code in ("000001111", "110011001"):
+        best = all_codes[code]
+        bits = np.array([int(c) for c in code])
+        distance = np.linalg.norm(TARGET)
+        u = TARGET / distance
+        r = np.arange(1, 10) / 10 * distance
+        for _ in range(100):
+            points = best.points.copy()
+            points[1:-1] += rng.normal(scale=0.003, size=(9, 3))
+            for i in range(9):                       # project back onto the code's constraint set
+                if bits[i] == 1:
+                    points[i + 1] += max(0.0, r[i] + 0.005 - points[i + 1] @ u) * u
+                else:
+                    points[i + 1] *= min(1.0, (r[i] - 0.005) / np.linalg.norm(points[i + 1]))
+            assert "".join(map(str, encode(points))) == code
+            assert jerk_objective(points) >= best.objective - 1e-6
+
+
+def test_proxsuite_and_slsqp_agree_on_a_few_codes():
+    for code in ("000001111", "111111111", "010101010"):
+        a = decode_minimum_jerk(code, TARGET, 3.0, rate=None)
+        b = decode_minimum_jerk(code, TARGET, 3.0, rate=None, solver="slsqp")
+        assert a.objective == pytest.approx(b.objective, rel=1e-5)
+        np.testing.assert_allclose(a.points, b.points, atol=1e-6)
+
+
+def test_large_margin_reports_infeasible_codes_with_a_reason():
+    codes = decode_all_codes(TARGET, 3.0, margin=0.06)        # P1's reference is 0.049 m from D0
+    infeasible = [c for c in codes.values() if not c.feasible]
+    assert len(infeasible) == 256 and all(c.code[0] == "0" and c.status == "infeasible" for c in infeasible)
+    assert "P1" in infeasible[0].reason and "0.06" in infeasible[0].reason
+    assert np.isnan(infeasible[0].points).all() and infeasible[0].path is None
+    with pytest.raises(PlanningError, match="no decoded path"):
+        infeasible[0].smooth()
+
+
+def test_shape_weight_pulls_towards_the_mean_shape(recordings):
+    trajectories, _ = recordings
+    mean = trajectories.mean(axis=0)
+    deviation = []
+    for weight in (0.0, 100.0, 1e4):
+        result = decode_minimum_jerk("000001111", TARGET, 3.0, mean_shape=mean, shape_weight=weight, rate=None)
+        deviation.append(np.abs(result.points - mean).max())
+        assert "".join(map(str, encode(result.points))) == "000001111"
+    assert deviation[0] > deviation[1] > deviation[2]
+
+
+def test_plan_study_optimum_is_human_like(simulated_set):
+    study = plan_study(dataset.PAPER_OPTIMUM, simulated_set, rate=200.0)
+    table = metrics_table(study.paths, arm=None)
+    checks = study.human_likeness(table)
+    assert checks["holds"].all()
+    assert int(table.loc["optimum", "speed_peaks"]) == 1
+    assert Fraction(float(table.loc["optimum", "dimensionless_jerk"])) <= \
+        JERK_RATIO_LIMIT * Fraction(MINIMUM_JERK_DIMENSIONLESS_JERK)
+    assert table.loc["optimum", "code_margin"] >= 0.005
+    assert table.loc["minimum jerk", "code_margin"] < 1e-12                 # the P5 tie
+    sentences = study.claim_support(table)
+    assert "supported" in sentences[0] and f"{table.loc['optimum', 'dimensionless_jerk']:.2f}" in sentences[0]
+
+
+def test_speed_peaks_counts_a_two_bump_reach():
+    one = minimum_jerk(np.zeros(3), TARGET, 2.0, 200.0)
+    assert speed_peaks(one) == 1
+    pause = [0.0, 0.2, 0.45, 0.5, 0.5, 0.5, 0.5, 0.55, 0.8, 0.95, 1.0]     # stops half way
+    two = smooth_path(np.outer(pause, TARGET), duration=2.0, rate=200.0)
+    assert speed_peaks(two) >= 2             # the pause, and the spline's overshoot around it
+
+
+@pytest.fixture(scope="module")
+def clean_replays(simulated_set):
+    study = plan_study(dataset.PAPER_OPTIMUM, simulated_set, rate=1000.0)
+    return study, replay(map_to_robot(study.smoothest.path)), replay(study.smoothest.path)
+
+
+def test_both_arms_track_the_smooth_path_from_the_first_millisecond(clean_replays):
+    _, kr210_run, arm_run = clean_replays
+    for run in (kr210_run, arm_run):
+        assert run.tracking_error.max() <= 1e-6 and run.ik.converged.all()
+        summary = run.summary()
+        assert summary["first_ms_tracking_error"] <= 1e-6
+        assert Fraction(run.start_spike_ratio()) <= Fraction(1, 5)
+        speed = run.joint_speed()
+        early = run.t <= START_WINDOW
+        assert speed[early].max() <= 0.2 * speed.max()
+        assert "all" in run.convergence_message() and "converged" in run.convergence_message()
+
+
+def test_kr210_joint_speeds_within_limits(clean_replays):
+    _, kr210_run, _ = clean_replays
+    fractions = kr210_run.velocity_fractions()
+    assert list(fractions.index) == list(KR210.joint_names)
+    np.testing.assert_allclose(fractions.to_numpy(),
+                               np.abs(kr210_run.qd).max(axis=0) / KR210.velocity_limits)
+    assert (fractions < 1).all()
+
+
+def test_replay_takes_the_ik_solver_as_a_parameter(clean_replays):
+    from cpnet_lab.arm import solve_ik
+
+    calls = []
+
+    def counting_solver(table, targets, q0=None, **options):
+        calls.append((table.name, len(targets), options))
+        return solve_ik(table, targets, q0=q0, restarts=0, **options)
+
+    study, _, _ = clean_replays
+    path = smooth_path(study.smoothest.points, duration=1.0, rate=50.0)
+    run = replay(path, solver=counting_solver, tol=1e-10)
+    assert calls == [("human_arm", 51, {"tol": 1e-10})] and run.tracking_error.max() <= 1e-6
+    with pytest.raises(PlanningError, match="solver must be callable"):
+        replay(path, solver="dls")
+
+
+def test_convergence_message_matches_the_numbers():
+    path = smooth_path(reach(), duration=1.0, rate=50.0)
+    run = replay(map_to_robot(path, scale=8.0), restarts=0, max_iterations=30)
+    message = run.convergence_message()
+    missed = int((~run.ik.converged).sum())
+    assert missed > 0 and f"{missed} of {len(run.t)} waypoints missed" in message
+    assert f"{run.tracking_error.max():.2g} m" in message
+
+
+def test_optimal_trajectory_csv(tmp_path, monkeypatch, all_codes):
+    monkeypatch.setenv("CPNET_LAB_DATA", str(tmp_path))
+    path = all_codes["000001111"].smooth(rate=1000.0)
+    written = save_optimal_trajectory(path)
+    import pandas as pd
+
+    frame = pd.read_csv(written)
+    assert list(frame.columns) == ["t", "x", "y", "z"] and written.name == "optimal_trajectory.csv"
+    np.testing.assert_allclose(np.diff(frame["t"]), 1e-3, atol=1e-9)
+    np.testing.assert_allclose(frame.iloc[0][["x", "y", "z"]], 0.0, atol=1e-12)
+    np.testing.assert_allclose(frame.iloc[-1][["x", "y", "z"]], ARM_FROM_KINECT @ TARGET, atol=1e-9)
+    assert written.read_bytes() == save_optimal_trajectory(path).read_bytes()
+    np.testing.assert_allclose(optimal_trajectory_frame(path)[["x", "y", "z"]].to_numpy(),
+                               path.position @ ARM_FROM_KINECT.T)

@@ -28,12 +28,13 @@ from cpnet_lab.planning.decoding import (
     RULES, DecodedPath, check_outcome, check_trajectory_set, rank_weights, hamming, decode_outcome, find_outcome,
 )
 from cpnet_lab.planning.jerk_decoding import (
-    DEFAULT_MARGIN, JerkDecoding, decode_minimum_jerk, decode_all_codes, jerk_objective,
+    DEFAULT_MARGIN, SOLVERS, JerkDecoding, decode_minimum_jerk, decode_all_codes, jerk_objective,
 )
 from cpnet_lab.planning.baselines import knn_baseline, best_ranked_baseline, knn_neighbours
-from cpnet_lab.planning.study import PlanStudy, plan_study
+from cpnet_lab.planning.study import JERK_RATIO_LIMIT, PlanStudy, plan_study
 from cpnet_lab.planning.robot_replay import (
-    KR210_HOME, RobotPath, map_to_robot, Replay, replay, joint_trajectory_frame, save_joint_trajectory,
+    START_WINDOW, KR210_HOME, RobotPath, map_to_robot, Replay, replay, joint_trajectory_frame,
+    save_joint_trajectory, optimal_trajectory_frame, save_optimal_trajectory,
 )
 from cpnet_lab.planning.plots import (
     plot_fig7, plot_joint_trajectories, plot_metrics, plot_tracking_error, replay_animation,
@@ -48,11 +49,11 @@ __all__ = [
     "metrics_table", "METRIC_CRITERIA", "metric_ranks", "rank_sentence",
     "RULES", "DecodedPath", "check_outcome", "check_trajectory_set", "rank_weights", "hamming",
     "decode_outcome", "find_outcome",
-    "DEFAULT_MARGIN", "JerkDecoding", "decode_minimum_jerk", "decode_all_codes", "jerk_objective",
+    "DEFAULT_MARGIN", "SOLVERS", "JerkDecoding", "decode_minimum_jerk", "decode_all_codes", "jerk_objective",
     "knn_baseline", "best_ranked_baseline", "knn_neighbours",
     "PlanStudy", "plan_study",
-    "KR210_HOME", "RobotPath", "map_to_robot", "Replay", "replay", "joint_trajectory_frame",
-    "save_joint_trajectory",
+    "START_WINDOW", "KR210_HOME", "RobotPath", "map_to_robot", "Replay", "replay", "joint_trajectory_frame",
+    "save_joint_trajectory", "optimal_trajectory_frame", "save_optimal_trajectory", "JERK_RATIO_LIMIT",
     "plot_fig7", "plot_joint_trajectories", "plot_metrics", "plot_tracking_error", "replay_animation",
     "RECORDED_SOURCES", "SIMULATED_SEED", "RecordedSet", "recorded_trajectories",
 ]

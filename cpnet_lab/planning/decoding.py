@@ -44,6 +44,9 @@ def check_outcome(outcome, name: str = "outcome") -> np.ndarray:
         if len(text) != N_BITS or set(text) - {"0", "1"}:
             raise PlanningError(f"{name} {outcome!r} must be {N_BITS} digits 0/1 (P1..P9)")
         return np.array([int(c) for c in text], dtype=int)
+    raw = np.asarray(outcome, dtype=object) if not isinstance(outcome, np.ndarray) else outcome
+    if raw.dtype == bool or any(isinstance(v, (bool, np.bool_, str)) for v in np.ravel(raw).tolist()):
+        raise PlanningError(f"{name} must be 0/1 integers (P1..P9), not booleans or strings: {outcome!r}")
     try:
         array = np.array(outcome, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -208,8 +211,9 @@ def decode_outcome(outcome, trajectories, ranks=None, *, rule: str = "rank_weigh
     array, rank_array = check_trajectory_set(trajectories, ranks)
     if rule not in RULES:
         raise PlanningError(f"rule must be one of {RULES}, got {rule!r}")
-    if not (isinstance(margin, (int, float, np.floating)) and np.isfinite(margin) and margin >= 0):
-        raise PlanningError(f"margin must be a non-negative number of metres, got {margin!r}")
+    if isinstance(margin, bool) or not (isinstance(margin, (int, float, np.floating)) and np.isfinite(margin)
+                                        and margin > 0):
+        raise PlanningError(f"margin must be a positive finite number of metres, got {margin!r}")
     codes = np.array([encode(t) for t in array])
     everyone = np.arange(array.shape[0])
     target = _weights_for(rule, rank_array, everyone) @ array[:, -1]

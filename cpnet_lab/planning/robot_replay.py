@@ -19,7 +19,7 @@ from cpnet_lab.errors import PlanningError
 from cpnet_lab.planning.metrics import ARM_FROM_KINECT, SmoothPath, rest_posture, to_arm_frame
 
 __all__ = ["START_WINDOW", "KR210_HOME", "RobotPath", "map_to_robot", "Replay", "replay", "joint_trajectory_frame",
-           "save_joint_trajectory", "ERRATA"]
+           "save_joint_trajectory", "optimal_trajectory_frame", "save_optimal_trajectory", "ERRATA"]
 
 #: Start window of :meth:`Replay.start_spike_ratio`, s.
 START_WINDOW = 0.020
@@ -302,6 +302,45 @@ def joint_trajectory_frame(run: Replay):
     return pd.DataFrame(data)
 
 
+def optimal_trajectory_frame(path: SmoothPath, rotation=ARM_FROM_KINECT):
+    """A wrist path as a table ``t, x, y, z`` (s, m) in the subject's frame (x forward, y left, z up, D0 at 0).
+
+    Examples
+    --------
+    >>> from cpnet_lab.planning import minimum_jerk
+    >>> frame = optimal_trajectory_frame(minimum_jerk([0, 0, 0], [0.0, 0.3, -0.4], duration=1.0))
+    >>> list(frame.columns), len(frame), frame.iloc[-1][["x", "y", "z"]].round(3).tolist()
+    (['t', 'x', 'y', 'z'], 1001, [0.4, 0.0, 0.3])
+    """
+    import pandas as pd
+
+    if not isinstance(path, SmoothPath):
+        raise PlanningError(f"optimal_trajectory_frame needs a SmoothPath, got {type(path).__name__}")
+    rotation = np.asarray(rotation, dtype=float)
+    position = path.position @ rotation.T
+    return pd.DataFrame({"t": path.t, "x": position[:, 0], "y": position[:, 1], "z": position[:, 2]})
+
+
+def save_optimal_trajectory(path: SmoothPath, name: str = "optimal_trajectory"):
+    """Write :func:`optimal_trajectory_frame` to ``data/derived/<name>.csv`` (9 significant digits).
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    target = _derived_csv(name)
+    optimal_trajectory_frame(path).to_csv(target, index=False, float_format="%.9g", lineterminator="\n")
+    return target
+
+
+def _derived_csv(name):
+    import re
+
+    if not isinstance(name, str) or not re.match(r"^[A-Za-z0-9][A-Za-z0-9_\-]*$", name):
+        raise PlanningError(f"file name {name!r} must be letters, digits, '_' or '-' (no path, no extension)")
+    return paths.ensure_dir(paths.derived_dir()) / f"{name}.csv"
+
+
 def save_joint_trajectory(run: Replay, name: str):
     """Write :func:`joint_trajectory_frame` to ``data/derived/<name>.csv`` (9 significant digits).
 
@@ -309,11 +348,7 @@ def save_joint_trajectory(run: Replay, name: str):
     -------
     pathlib.Path
     """
-    import re
-
-    if not isinstance(name, str) or not re.match(r"^[A-Za-z0-9][A-Za-z0-9_\-]*$", name):
-        raise PlanningError(f"file name {name!r} must be letters, digits, '_' or '-' (no path, no extension)")
-    target = paths.ensure_dir(paths.derived_dir()) / f"{name}.csv"
+    target = _derived_csv(name)
     joint_trajectory_frame(run).to_csv(target, index=False, float_format="%.9g", lineterminator="\n")
     return target
 
