@@ -37,7 +37,7 @@ from cpnet_lab.planning.robot_replay import (
     save_joint_trajectory, optimal_trajectory_frame, save_optimal_trajectory,
 )
 from cpnet_lab.planning.plots import (
-    plot_fig7, plot_joint_trajectories, plot_metrics, plot_tracking_error, replay_animation,
+    plot_fig7, plot_joint_trajectories, plot_metrics, plot_tracking_error, replay_animation, animation_html,
 )
 from cpnet_lab.reproduction import RECORDED_SOURCES, SIMULATED_SEED, RecordedSet, recorded_trajectories
 
@@ -55,5 +55,5 @@ __all__ = [
     "START_WINDOW", "KR210_HOME", "RobotPath", "map_to_robot", "Replay", "replay", "joint_trajectory_frame",
     "save_joint_trajectory", "optimal_trajectory_frame", "save_optimal_trajectory", "JERK_RATIO_LIMIT",
     "plot_fig7", "plot_joint_trajectories", "plot_metrics", "plot_tracking_error", "replay_animation",
-    "RECORDED_SOURCES", "SIMULATED_SEED", "RecordedSet", "recorded_trajectories",
+    "animation_html", "RECORDED_SOURCES", "SIMULATED_SEED", "RecordedSet", "recorded_trajectories",
 ]

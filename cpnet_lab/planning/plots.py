@@ -13,7 +13,8 @@ from cpnet_lab.planning.jerk_decoding import JerkDecoding
 from cpnet_lab.planning.metrics import ARM_FROM_KINECT
 from cpnet_lab.planning.robot_replay import Replay
 
-__all__ = ["plot_fig7", "plot_joint_trajectories", "plot_metrics", "plot_tracking_error", "replay_animation"]
+__all__ = ["plot_fig7", "plot_joint_trajectories", "plot_metrics", "plot_tracking_error", "replay_animation",
+           "animation_html"]
 
 
 def _natural_order(names):
@@ -169,7 +170,7 @@ def plot_metrics(table, columns=("dimensionless_jerk", "peak_to_mean_speed", "pa
     highlight_colour = {n: ("tab:orange" if n == "optimum" else next(others)) for n in highlight}
     colours = [highlight_colour.get(n, "0.6") for n in names]
     references = {"dimensionless_jerk": MINIMUM_JERK_DIMENSIONLESS_JERK,
-                  "peak_to_mean_speed": MINIMUM_JERK_PEAK_TO_MEAN}
+                  "peak_to_mean_speed": MINIMUM_JERK_PEAK_TO_MEAN, "speed_peaks": 1}
     for ax, column in zip(axes, columns):
         ax.barh(names, table[column].to_numpy(), color=colours)
         if column in references:
@@ -274,3 +275,23 @@ def replay_animation(runs: Sequence[Replay], frames: int = 60, fig=None):
         return out
 
     return FuncAnimation(fig, update, frames=len(index), interval=50, blit=False)
+
+
+def animation_html(animation, fps: int = 16):
+    """The animation as an inline, playable JavaScript player for Jupyter (``to_jshtml``).
+
+    The player is wrapped in ``<div class="cpnet-replay-animation">``; its controls are
+    matplotlib's (``div.animation``, a ``button[title="Play"]``).
+
+    Returns
+    -------
+    IPython.display.HTML
+    """
+    from IPython.display import HTML
+    from matplotlib.animation import Animation
+
+    if not isinstance(animation, Animation):
+        raise PlanningError(f"animation_html needs a matplotlib Animation, got {type(animation).__name__}")
+    if isinstance(fps, bool) or not isinstance(fps, (int, np.integer)) or fps < 1:
+        raise PlanningError(f"fps must be a positive integer, got {fps!r}")
+    return HTML(f'<div class="cpnet-replay-animation">{animation.to_jshtml(fps=int(fps))}</div>')
