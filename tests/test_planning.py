@@ -679,3 +679,14 @@ def test_optimal_trajectory_csv(tmp_path, monkeypatch, all_codes):
     assert written.read_bytes() == save_optimal_trajectory(path).read_bytes()
     np.testing.assert_allclose(optimal_trajectory_frame(path)[["x", "y", "z"]].to_numpy(),
                                path.position @ ARM_FROM_KINECT.T)
+
+
+def test_meshcat_scene_is_self_contained():
+    from cpnet_lab.planning import meshcat_replay_html
+
+    path = smooth_path(reach(), duration=1.0, rate=20.0)
+    shown = meshcat_replay_html([replay(map_to_robot(path)), replay(path)], frames=3)
+    assert shown.data.startswith('<div class="cpnet-meshcat-replay"><iframe') and "MeshCat" in shown.data
+    assert "http://" not in shown.data.split("srcdoc=")[1][:2000]          # no page fetched from a server
+    with pytest.raises(PlanningError, match="frames must be an integer >= 2"):
+        meshcat_replay_html([replay(path)], frames=1)

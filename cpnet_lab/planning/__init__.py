@@ -5,7 +5,7 @@ Modules: :mod:`~cpnet_lab.planning.metrics` (smooth timed paths and their metric
 :mod:`~cpnet_lab.planning.jerk_decoding` (the minimum-jerk path with a code),
 :mod:`~cpnet_lab.planning.baselines` (KNN, best sample), :mod:`~cpnet_lab.planning.study`
 (the optimum beside the alternatives, the verdict sentences), :mod:`~cpnet_lab.planning.robot_replay`
-(the path on the KR210 and the human arm) and :mod:`~cpnet_lab.planning.plots`.
+(the path on the KR210 and the human arm) and :mod:`~cpnet_lab.planning.plots`, :mod:`~cpnet_lab.planning.viewer` (interactive 3-D replay).
 
 Examples
 --------
@@ -17,7 +17,7 @@ Examples
 
 from __future__ import annotations
 
-from cpnet_lab.planning import metrics, decoding, jerk_decoding, baselines, study, robot_replay, plots
+from cpnet_lab.planning import metrics, decoding, jerk_decoding, baselines, study, robot_replay, plots, viewer
 from cpnet_lab.planning.metrics import (
     TIMINGS, DEFAULT_DURATION, DEFAULT_RATE, MAX_SAMPLES, HUMAN_ARM_REST, PEAK_PROMINENCE,
     MINIMUM_JERK_PEAK_TO_MEAN, MINIMUM_JERK_DIMENSIONLESS_JERK, ARM_FROM_KINECT, SmoothPath, smooth_path,
@@ -39,10 +39,11 @@ from cpnet_lab.planning.robot_replay import (
 from cpnet_lab.planning.plots import (
     plot_fig7, plot_joint_trajectories, plot_metrics, plot_tracking_error, replay_animation, animation_html,
 )
+from cpnet_lab.planning.viewer import meshcat_replay_html
 from cpnet_lab.reproduction import RECORDED_SOURCES, SIMULATED_SEED, RecordedSet, recorded_trajectories
 
 __all__ = [
-    "metrics", "decoding", "jerk_decoding", "baselines", "study", "robot_replay", "plots",
+    "metrics", "decoding", "jerk_decoding", "baselines", "study", "robot_replay", "plots", "viewer",
     "TIMINGS", "DEFAULT_DURATION", "DEFAULT_RATE", "MAX_SAMPLES", "HUMAN_ARM_REST", "PEAK_PROMINENCE",
     "MINIMUM_JERK_PEAK_TO_MEAN", "MINIMUM_JERK_DIMENSIONLESS_JERK", "ARM_FROM_KINECT", "SmoothPath",
     "smooth_path", "minimum_jerk", "rest_posture", "speed_peaks", "to_arm_frame", "path_metrics",
@@ -55,5 +56,5 @@ __all__ = [
     "START_WINDOW", "KR210_HOME", "RobotPath", "map_to_robot", "Replay", "replay", "joint_trajectory_frame",
     "save_joint_trajectory", "optimal_trajectory_frame", "save_optimal_trajectory", "JERK_RATIO_LIMIT",
     "plot_fig7", "plot_joint_trajectories", "plot_metrics", "plot_tracking_error", "replay_animation",
-    "animation_html", "RECORDED_SOURCES", "SIMULATED_SEED", "RecordedSet", "recorded_trajectories",
+    "animation_html", "meshcat_replay_html", "RECORDED_SOURCES", "SIMULATED_SEED", "RecordedSet", "recorded_trajectories",
 ]

@@ -445,7 +445,7 @@ ERRATA = (
         paper="No rule turns the optimum's nine bits into a path.",
         ours="decode_minimum_jerk: the path from D0 to the target minimising T⁵/(2D²)∫|jerk|²dt (Flash & "
              "Hogan 1985), at rest at both ends, over the median reach duration, with P_i at t_i = iT/10 "
-             "on its bit's side of (i/10)|target| by at least 5 mm (bit 1 as u·P_i ≥ r_i + margin along "
+             f"on its bit's side of (i/10)|target| by at least {1000 * DEFAULT_MARGIN:g} mm (bit 1 as u·P_i ≥ r_i + margin along "
              "the target direction u, bit 0 as |P_i| ≤ r_i − margin); optional pull towards the "
              "recordings' mean shape (weight 0 by default). Solved by proxsuite with cutting planes on "
              "the cones. With weight 0 the problem is symmetric about the line D0→target, so the "

@@ -16,7 +16,7 @@ from cpnet_lab import paths
 from cpnet_lab.arm import HUMAN_ARM, KR210, DHTable, IKResult, forward_kinematics, manipulability, solve_ik
 from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import PlanningError
-from cpnet_lab.planning.metrics import ARM_FROM_KINECT, SmoothPath, rest_posture, to_arm_frame
+from cpnet_lab.planning.metrics import ARM_FROM_KINECT, HUMAN_ARM_REST, SmoothPath, rest_posture, to_arm_frame
 
 __all__ = ["START_WINDOW", "KR210_HOME", "RobotPath", "map_to_robot", "Replay", "replay", "joint_trajectory_frame",
            "save_joint_trajectory", "optimal_trajectory_frame", "save_optimal_trajectory", "ERRATA"]
@@ -367,7 +367,8 @@ ERRATA = (
              "the gripper position at KR210_HOME; the "
              "tool orientation is held at KR210_HOME's. Replay at 1 kHz by full-pose IK warm-started at "
              "KR210_HOME; minimum manipulability along the path is reported. The human arm replays the wrist "
-             "position from a rest posture with the elbow flexed 15° (HUMAN_ARM_REST), whose wrist is D0.",
+             "position from a rest posture with the elbow flexed "
+             f"{np.degrees(HUMAN_ARM_REST[2]):g}° (HUMAN_ARM_REST), whose wrist is D0.",
         why="A scale near the KR210/human reach ratio keeps the motion's shape; the home configuration "
             "is far from the KR210's wrist (q5 = 0), elbow and shoulder singularities.",
     ),
