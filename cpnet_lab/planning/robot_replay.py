@@ -328,17 +328,18 @@ def save_optimal_trajectory(path: SmoothPath, name: str = "optimal_trajectory"):
     -------
     pathlib.Path
     """
-    target = _derived_csv(name)
-    optimal_trajectory_frame(path).to_csv(target, index=False, float_format="%.9g", lineterminator="\n")
-    return target
+    return _write_derived_csv(optimal_trajectory_frame(path), name)
 
 
-def _derived_csv(name):
+def _write_derived_csv(frame, name):
+    """Write a table to ``data/derived/<name>.csv``, 9 significant digits, LF line ends (byte-reproducible)."""
     import re
 
     if not isinstance(name, str) or not re.match(r"^[A-Za-z0-9][A-Za-z0-9_\-]*$", name):
         raise PlanningError(f"file name {name!r} must be letters, digits, '_' or '-' (no path, no extension)")
-    return paths.ensure_dir(paths.derived_dir()) / f"{name}.csv"
+    target = paths.ensure_dir(paths.derived_dir()) / f"{name}.csv"
+    frame.to_csv(target, index=False, float_format="%.9g", lineterminator="\n")
+    return target
 
 
 def save_joint_trajectory(run: Replay, name: str):
@@ -348,9 +349,7 @@ def save_joint_trajectory(run: Replay, name: str):
     -------
     pathlib.Path
     """
-    target = _derived_csv(name)
-    joint_trajectory_frame(run).to_csv(target, index=False, float_format="%.9g", lineterminator="\n")
-    return target
+    return _write_derived_csv(joint_trajectory_frame(run), name)
 
 
 # --- Errata ----------------------------------------------------------------------------------------
