@@ -421,7 +421,7 @@ def test_human_arm_replay_starts_at_rest_and_stays_continuous(simulated_set):
     assert np.abs(np.diff(run.q, axis=0)).max() < 0.01             # no branch jump between 1 ms samples
 
 
-# --- review fixes: metric ranks, velocity ratio without limits, figure legibility -------------------
+# --- metric ranks, velocity ratio without limits, figure legibility --------------------------------
 
 def _metrics_frame():
     import pandas as pd
@@ -690,3 +690,26 @@ def test_meshcat_scene_is_self_contained():
     assert "http://" not in shown.data.split("srcdoc=")[1][:2000]          # no page fetched from a server
     with pytest.raises(PlanningError, match="frames must be an integer >= 2"):
         meshcat_replay_html([replay(path)], frames=1)
+
+
+def test_jerk_gram_matches_the_sampled_jerk_of_smooth_path(all_codes):
+    for code in ("000001111", "101010101"):
+        result = all_codes[code]
+        path = result.smooth(rate=20000.0)
+        jerk2 = np.sum(path.jerk**2, axis=1)
+        integral = np.sum(0.5 * (jerk2[1:] + jerk2[:-1]) * np.diff(path.t))
+        sampled = path.duration**5 / (2 * np.linalg.norm(TARGET) ** 2) * integral
+        assert sampled == pytest.approx(jerk_objective(result.points), rel=1e-6)
+
+
+def test_minimum_jerk_interpolant_is_c4_at_the_knots(recordings):
+    points = recordings[0][3]
+    quintic = smooth_path(points, duration=2.0, rate=1000.0)
+    from scipy.interpolate import make_interp_spline
+
+    zero = np.zeros(3)
+    spline = make_interp_spline(quintic.knot_times, points, k=5, bc_type=([(1, zero), (2, zero)], [(1, zero), (2, zero)]))
+    for knot in quintic.knot_times[1:-1]:
+        np.testing.assert_allclose(spline(knot - 1e-9, nu=4), spline(knot + 1e-9, nu=4), atol=1e-3)
+        assert np.abs(spline(knot - 1e-9, nu=5) - spline(knot + 1e-9, nu=5)).max() > 1e-3   # C⁴, not C⁵
+    np.testing.assert_allclose(spline(quintic.t, nu=3), quintic.jerk)

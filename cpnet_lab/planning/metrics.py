@@ -1,4 +1,4 @@
-"""Smooth timed wrist paths and their human-likeness and efficiency metrics (issue 6, §4).
+"""Smooth timed wrist paths and their human-likeness and efficiency metrics (§4).
 
 §4 claims the planned trajectory "has high efficiency and comfort with human
 like movement characteristics" but measures nothing.  This module turns an
@@ -7,21 +7,23 @@ continuous path timed like the subject's reaches, and measures it:
 
 * :func:`smooth_path` — the points as knots at equal time steps (the recordings
   are resampled uniformly in time, :mod:`cpnet_lab.recordings.resampling`), joined by the
-  minimum-jerk interpolant through via-points (a C⁴ quintic spline, Flash &
-  Hogan 1985) with zero velocity and acceleration at start and end; a clamped
-  cubic (minimum acceleration) is the alternative;
+  minimum-jerk interpolant through via-points (a C⁴ quintic spline,
+  ``scipy.interpolate.make_interp_spline``, Flash & Hogan 1985) with zero
+  velocity and acceleration at start and end; a clamped cubic (minimum
+  acceleration) is the alternative;
 * :func:`minimum_jerk` — the straight point-to-point minimum-jerk reach, the
   classical model of a human reach (Flash & Hogan 1985);
 * :func:`path_metrics` / :func:`metrics_table` — path length, duration,
   dimensionless jerk, peak-to-mean speed ratio (1.875 for a minimum-jerk
-  reach), deviation from the minimum-jerk path and joint-space travel of the
-  human arm (:data:`cpnet_lab.arm.kinematics.HUMAN_ARM`, by IK).
+  reach), number of speed peaks, code margin, deviation from the minimum-jerk
+  path and joint-space travel of the human arm
+  (:data:`cpnet_lab.arm.kinematics.HUMAN_ARM`, by IK).
 
 Frames: recordings are in Kinect axes relative to D0 (§2.3: x to the camera's
 left, y up, z along the camera's view).  :func:`to_arm_frame` places them in
 the shoulder frame of :data:`~cpnet_lab.arm.kinematics.HUMAN_ARM` (x forward, y
-left, z up) for a subject facing the camera, with D0 the wrist of the hanging
-arm.
+left, z up) for a subject facing the camera, with D0 the wrist of the arm at
+its rest posture (:data:`HUMAN_ARM_REST`: hanging, elbow flexed 15°).
 """
 
 from __future__ import annotations
