@@ -33,7 +33,7 @@ from cpnet_lab.planning.jerk_decoding import (
 from cpnet_lab.planning.baselines import knn_baseline, best_ranked_baseline, knn_neighbours
 from cpnet_lab.planning.study import JERK_RATIO_LIMIT, PlanStudy, plan_study
 from cpnet_lab.planning.robot_replay import (
-    START_WINDOW, KR210_HOME, RobotPath, map_to_robot, Replay, replay, joint_trajectory_frame,
+    DEFAULT_SCALE, START_WINDOW, KR210_HOME, RobotPath, map_to_robot, Replay, replay, joint_trajectory_frame,
     save_joint_trajectory, optimal_trajectory_frame, save_optimal_trajectory,
 )
 from cpnet_lab.planning.plots import (
@@ -53,7 +53,7 @@ __all__ = [
     "DEFAULT_MARGIN", "SOLVERS", "JerkDecoding", "decode_minimum_jerk", "decode_all_codes", "jerk_objective",
     "knn_baseline", "best_ranked_baseline", "knn_neighbours",
     "PlanStudy", "plan_study",
-    "START_WINDOW", "KR210_HOME", "RobotPath", "map_to_robot", "Replay", "replay", "joint_trajectory_frame",
+    "DEFAULT_SCALE", "START_WINDOW", "KR210_HOME", "RobotPath", "map_to_robot", "Replay", "replay", "joint_trajectory_frame",
     "save_joint_trajectory", "optimal_trajectory_frame", "save_optimal_trajectory", "JERK_RATIO_LIMIT",
     "plot_fig7", "plot_joint_trajectories", "plot_metrics", "plot_tracking_error", "replay_animation",
     "animation_html", "meshcat_replay_html", "RECORDED_SOURCES", "SIMULATED_SEED", "RecordedSet", "recorded_trajectories",

@@ -20,9 +20,11 @@ from cpnet_lab.errata import Erratum
 from cpnet_lab.planning.metrics import DEFAULT_DURATION, DEFAULT_RATE, SmoothPath, smooth_path
 from cpnet_lab.recordings.encoding import N_BITS, N_POINTS, check_trajectory, encode
 
-__all__ = ["RULES", "DecodedPath", "check_outcome", "check_trajectory_set", "rank_weights", "hamming",
+__all__ = ["DEFAULT_MARGIN", "RULES", "DecodedPath", "check_outcome", "check_trajectory_set", "rank_weights", "hamming",
            "decode_outcome", "find_outcome", "ERRATA"]
 
+#: Least distance of a decoded passing point from its Fig. 5 reference, m.
+DEFAULT_MARGIN = 0.005
 #: Passing-point rules of :func:`decode_outcome`.
 RULES = ("rank_weighted", "mean", "best_ranked")
 
@@ -168,7 +170,7 @@ def _weights_for(rule, ranks, members):
     return w / w.sum()
 
 
-def decode_outcome(outcome, trajectories, ranks=None, *, rule: str = "rank_weighted", margin: float = 0.005,
+def decode_outcome(outcome, trajectories, ranks=None, *, rule: str = "rank_weighted", margin: float = DEFAULT_MARGIN,
                    duration: float = DEFAULT_DURATION, rate: float = DEFAULT_RATE,
                    timing: str = "minimum_jerk") -> DecodedPath:
     """Turn a 9-bit outcome into an 11-point wrist path and a smooth timed path (Fig. 7).
@@ -267,7 +269,7 @@ ERRATA = (
              "the recorded P_i of the trajectories whose bit i equals the outcome's; start = D0, target = "
              "the same weighted mean of the recorded targets. If no recording has that bit, the weighted "
              "mean of all recorded P_i is moved radially across the reference distance. A point closer "
-             "than `margin` (5 mm) to its reference distance, or on the wrong side (a mean of points "
+             f"than `margin` ({1000 * DEFAULT_MARGIN:g} mm) to its reference distance, or on the wrong side (a mean of points "
              "beyond a sphere can fall inside it), is moved radially to reference ± margin, so the "
              "decoded path encodes back to the outcome. Options: rule='mean', rule='best_ranked'.",
         why="Fig. 7 draws the optimum among the recorded trajectories, so it is built from them; the "

@@ -42,15 +42,13 @@ from scipy.interpolate import make_interp_spline
 
 from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import PlanningError
-from cpnet_lab.planning.decoding import check_outcome
+from cpnet_lab.planning.decoding import DEFAULT_MARGIN, check_outcome
 from cpnet_lab.planning.metrics import DEFAULT_DURATION, DEFAULT_RATE, SmoothPath, _check_duration_rate, smooth_path
 from cpnet_lab.recordings.encoding import N_BITS, N_POINTS, encode
 
 __all__ = ["DEFAULT_MARGIN", "MARGIN_GUARD", "MAX_CUTS", "SOLVERS", "JerkDecoding", "decode_minimum_jerk",
            "decode_all_codes", "jerk_objective", "ERRATA"]
 
-#: Least distance of a passing point from its reference, m (Fig. 5 codes of decoded paths).
-DEFAULT_MARGIN = 0.005
 #: Extra distance the solver keeps from ``reference ± margin``, m, so that solver tolerances never
 #: bring a passing point inside the margin.
 MARGIN_GUARD = 1e-9

@@ -588,7 +588,8 @@ ERRATA = (
              "detected recorded reaches, each recording timed by its own; DEFAULT_DURATION when none is "
              "given; the recordings are resampled uniformly in time), joined by the minimum-jerk "
              "interpolant through via-points (scipy.interpolate.make_interp_spline, degree 5, C⁴, zero "
-             "velocity and acceleration at both ends; Flash & Hogan 1985), sampled at 1 kHz. Option "
+             "velocity and acceleration at both ends; Flash & Hogan 1985), sampled at "
+             f"{DEFAULT_RATE / 1000:g} kHz. Option "
              "timing='cubic' (C² clamped cubic).",
         why="Minimum jerk is the standard model of human reaching; equal knot times reproduce the "
             "time-uniform resampling, so resampling the smooth path returns the 11 points.",

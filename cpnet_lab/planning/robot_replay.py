@@ -16,11 +16,13 @@ from cpnet_lab import paths
 from cpnet_lab.arm import HUMAN_ARM, KR210, DHTable, IKResult, forward_kinematics, manipulability, solve_ik
 from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import PlanningError
-from cpnet_lab.planning.metrics import ARM_FROM_KINECT, HUMAN_ARM_REST, SmoothPath, rest_posture, to_arm_frame
+from cpnet_lab.planning.metrics import DEFAULT_RATE, ARM_FROM_KINECT, HUMAN_ARM_REST, SmoothPath, rest_posture, to_arm_frame
 
-__all__ = ["START_WINDOW", "KR210_HOME", "RobotPath", "map_to_robot", "Replay", "replay", "joint_trajectory_frame",
+__all__ = ["DEFAULT_SCALE", "START_WINDOW", "KR210_HOME", "RobotPath", "map_to_robot", "Replay", "replay", "joint_trajectory_frame",
            "save_joint_trajectory", "optimal_trajectory_frame", "save_optimal_trajectory", "ERRATA"]
 
+#: Human wrist path → KR210 gripper path scale of :func:`map_to_robot` (about the ratio of the reaches).
+DEFAULT_SCALE = 2.0
 #: Start window of :meth:`Replay.start_spike_ratio`, s.
 START_WINDOW = 0.020
 
@@ -59,7 +61,7 @@ class RobotPath:
         return self.poses[:, :3, 3]
 
 
-def map_to_robot(path: SmoothPath, dh_table: DHTable = KR210, scale: float = 2.0, home=None,
+def map_to_robot(path: SmoothPath, dh_table: DHTable = KR210, scale: float = DEFAULT_SCALE, home=None,
                  rotation=ARM_FROM_KINECT, anchor: str = "centre") -> RobotPath:
     """Scale and place a D0-relative wrist path in a robot's workspace, orientation held constant.
 
@@ -362,9 +364,11 @@ ERRATA = (
         kind="reconstruction",
         paper="No mapping from the human wrist to the KR210 workspace, no orientation, no control rate.",
         ours="map_to_robot: p_robot = p_home + scale · R · (d - d_mid) with R = ARM_FROM_KINECT (the robot "
-             "faces the way the subject faces), scale 2.0, d_mid the midpoint of start and target, p_home "
+             "faces the way the subject faces), "
+             f"scale {DEFAULT_SCALE:g}, d_mid the midpoint of start and target, p_home "
              "the gripper position at KR210_HOME; the "
-             "tool orientation is held at KR210_HOME's. Replay at 1 kHz by full-pose IK warm-started at "
+             "tool orientation is held at KR210_HOME's. Replay at "
+             f"{DEFAULT_RATE / 1000:g} kHz by full-pose IK warm-started at "
              "KR210_HOME; minimum manipulability along the path is reported. The human arm replays the wrist "
              "position from a rest posture with the elbow flexed "
              f"{np.degrees(HUMAN_ARM_REST[2]):g}° (HUMAN_ARM_REST), whose wrist is D0.",
