@@ -37,6 +37,13 @@ def knn_baseline(trajectories, query_target=None, k: int = 3, weighting: str = "
     -------
     numpy.ndarray, shape (11, 3)
         Starts at D0 (the average of D0-relative starts is re-zeroed).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> line = np.linspace(0, 1, 11)[:, None] * np.array([0.0, 0.3, -0.38])
+    >>> knn_baseline([line, 1.1 * line, 0.8 * line], k=2)[-1].round(3).tolist()   # mean of line and 1.1 line
+    [0.0, 0.315, -0.399]
     """
     array, _ = check_trajectory_set(trajectories)
     if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or not 1 <= k <= array.shape[0]:

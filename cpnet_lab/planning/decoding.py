@@ -207,7 +207,20 @@ def decode_outcome(outcome, trajectories, ranks=None, *, rule: str = "rank_weigh
     ------
     PlanningError
         Bad outcome (length, values), empty or malformed trajectory set, bad
-        ranks, unknown rule, negative margin.
+        ranks, unknown rule, a margin that is not positive.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> s = lambda tau: 10 * tau**3 - 15 * tau**4 + 6 * tau**5
+    >>> target = np.array([0.0, 0.3, -0.38])
+    >>> early = s(np.linspace(0, 1, 11) ** 0.7)[:, None] * target    # mostly ahead: 001111111
+    >>> late = s(np.linspace(0, 1, 11) ** 1.4)[:, None] * target     # mostly behind: 000000011
+    >>> decoded = decode_outcome("000001111", [early, late], ranks=[1, 2], rate=100.0)
+    >>> "".join(map(str, encode(decoded.points)))
+    '000001111'
+    >>> decoded.donors[4], decoded.donors[5]      # P5 from the late reach, P6 from the early one
+    ((1,), (0,))
     """
     bits = check_outcome(outcome)
     array, rank_array = check_trajectory_set(trajectories, ranks)
