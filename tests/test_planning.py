@@ -713,3 +713,13 @@ def test_minimum_jerk_interpolant_is_c4_at_the_knots(recordings):
         np.testing.assert_allclose(spline(knot - 1e-9, nu=4), spline(knot + 1e-9, nu=4), atol=1e-3)
         assert np.abs(spline(knot - 1e-9, nu=5) - spline(knot + 1e-9, nu=5)).max() > 1e-3   # C⁴, not C⁵
     np.testing.assert_allclose(spline(quintic.t, nu=3), quintic.jerk)
+
+
+def test_random_targets_and_codes_decode_back():
+    rng = make_rng(11)
+    for _ in range(25):
+        target = rng.normal(size=3)
+        target *= rng.uniform(0.2, 0.8) / np.linalg.norm(target)
+        code = "".join(map(str, rng.integers(0, 2, size=9)))
+        result = decode_minimum_jerk(code, target, float(rng.uniform(1.0, 5.0)), rate=None)
+        assert "".join(map(str, encode(result.points))) == code and result.achieved_margin >= 0.005
