@@ -1,4 +1,4 @@
-"""Tests of cpnet_lab.planning.core and cpnet_lab.planning.metrics: decoding, smoothing, metrics, baselines, replay."""
+"""Tests of cpnet_lab.planning: decoding, smoothing, metrics, baselines, the study, replay and figures."""
 
 import numpy as np
 import pytest
@@ -9,10 +9,11 @@ from cpnet_lab.errors import CpnetLabError, PlanningError
 from cpnet_lab.arm.kinematics import HUMAN_ARM, KR210, forward_kinematics
 from cpnet_lab.planning.metrics import (ARM_FROM_KINECT, MINIMUM_JERK_DIMENSIONLESS_JERK, MINIMUM_JERK_PEAK_TO_MEAN,
                                metrics_table, minimum_jerk, path_metrics, smooth_path, to_arm_frame)
-from cpnet_lab.planning.core import (KR210_HOME, best_ranked_baseline, check_outcome, decode_outcome, find_outcome,
+from cpnet_lab.planning import (KR210_HOME, best_ranked_baseline, check_outcome, decode_outcome, find_outcome,
                                 hamming, joint_trajectory_frame, knn_baseline, map_to_robot, replay,
                                 save_joint_trajectory)
 from cpnet_lab.rng import make_rng
+from cpnet_lab.planning import HUMAN_ARM_REST, decode_minimum_jerk
 
 TARGET = np.array([-0.05, 0.30, -0.38])   # Kinect axes, D0-relative: forward 0.38 m, up 0.30 m
 
@@ -89,7 +90,7 @@ def test_inputs_not_mutated(recordings):
 
 @pytest.mark.parametrize("outcome, fragment", [
     ("00000111", "9 digits"), ([0, 0, 0, 0, 0, 1, 1, 1], "9 values"), ([0, 0, 0, 0, 0, 1, 1, 1, 2], "only 0 and 1"),
-    ([0, 0, 0, 0, 0, 1, 1, 1, np.nan], "only 0 and 1"), ("00000111x", "9 digits"), ([["a"]], "numeric"),
+    ([0, 0, 0, 0, 0, 1, 1, 1, np.nan], "only 0 and 1"), ("00000111x", "9 digits"), ([["a"]], "not booleans or strings"),
 ])
 def test_bad_outcomes(recordings, outcome, fragment):
     with pytest.raises(PlanningError, match=fragment):
@@ -151,7 +152,7 @@ def test_metrics_rank_a_bent_late_reach_as_less_smooth(recordings):
 
 
 def test_to_arm_frame_matches_the_documented_axes():
-    rest = forward_kinematics(HUMAN_ARM, np.zeros(6)).position
+    rest = forward_kinematics(HUMAN_ARM, HUMAN_ARM_REST).position
     forward_in_kinect = np.array([[0.0, 0.0, -0.1]])      # towards the camera = forward
     np.testing.assert_allclose(to_arm_frame(forward_in_kinect), rest + [[0.1, 0.0, 0.0]])
     np.testing.assert_allclose(to_arm_frame([[0.0, 0.2, 0.0]]), rest + [[0.0, 0.0, 0.2]])
@@ -232,14 +233,22 @@ def test_unreachable_robot_path_reports_per_waypoint(recordings):
 def test_figures_render_and_export(recordings, tmp_path, monkeypatch):
     import matplotlib.pyplot as plt
     from cpnet_lab import figures
-    from cpnet_lab.planning.core import plot_fig7, plot_joint_trajectories, plot_metrics, replay_animation
+    from cpnet_lab.planning import plot_fig7, plot_joint_trajectories, plot_metrics, replay_animation
 
     monkeypatch.setenv("CPNET_LAB_FIGURES", str(tmp_path))
     trajectories, ranks = recordings
     decoded = decode_outcome("000001111", trajectories, ranks, rate=100.0)
-    ax = plot_fig7(decoded, trajectories, names=[f"T{i}" for i in range(1, 7)])
-    assert ax.get_legend() is not None and len(ax.get_lines()) == 7
-    figures.save(ax.figure, "fig7_test")
+    smoothest = decode_minimum_jerk("000001111", decoded.points[-1], rate=100.0)
+    names = [f"T{i}" for i in (1, 10, 2, 3, 4, 5)]
+    fig7 = plot_fig7(smoothest, trajectories, names=names, rank_weighted=decoded)
+    ax = fig7.axes[0]
+    assert len(ax.get_lines()) == 8                  # six recordings, both decodings
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels[:6] == ["T1", "T2", "T3", "T4", "T5", "T10"]         # natural order, not input order
+    assert "optimum 000001111, rank-weighted" in labels and "optimum 000001111, minimum jerk" in labels
+    limits = np.array([ax.get_xlim3d(), ax.get_ylim3d(), ax.get_zlim3d()])
+    np.testing.assert_allclose(np.diff(limits, axis=1).ravel(), np.diff(limits, axis=1)[0, 0])   # equal scale
+    figures.save(fig7, "fig7_test")
     robot_run = replay(map_to_robot(decoded.path))
     arm_run = replay(decoded.path)
     fig = plot_joint_trajectories([robot_run, arm_run])
@@ -261,7 +270,7 @@ def test_figures_render_and_export(recordings, tmp_path, monkeypatch):
 from cpnet_lab.reproduction import dataset
 from cpnet_lab.recordings import simulate                                     # noqa: E402
 from cpnet_lab.errors import DataFileError                                  # noqa: E402
-from cpnet_lab.planning.core import (SIMULATED_SEED, PlanStudy, RecordedSet, plan_study,  # noqa: E402
+from cpnet_lab.planning import (SIMULATED_SEED, PlanStudy, RecordedSet, plan_study,  # noqa: E402
                                 plot_tracking_error, recorded_trajectories)
 from cpnet_lab.recordings.preprocessing import load_trajectory                        # noqa: E402
 
@@ -351,10 +360,13 @@ def test_plan_study_answers_the_claims(simulated_set):
     study = plan_study(dataset.PAPER_OPTIMUM, rec, k=3, rate=200.0)
     assert isinstance(study, PlanStudy)
     assert "".join(map(str, encode(study.decoded.points))) == dataset.PAPER_OPTIMUM
-    assert study.decoded.path.duration == pytest.approx(rec.reach_duration, abs=0.005)
+    assert study.decoded.path.duration == pytest.approx(np.median(rec.durations), abs=0.005)
+    assert study.smoothest.path.duration == study.decoded.path.duration
     np.testing.assert_allclose(np.diff(study.decoded.path.t), 1 / 200.0, rtol=1e-9)   # whole control periods
     claims = study.claims()
-    optimum_row = claims.loc["CP-net optimum (decoded)"]
+    optimum_row = claims.loc["CP-net optimum (minimum-jerk decoding)"]
+    assert claims.loc["CP-net optimum (rank-weighted decoding)", "pattern"] == dataset.PAPER_OPTIMUM
+    assert optimum_row["min_margin"] >= 0.005
     assert optimum_row["pattern"] == dataset.PAPER_OPTIMUM and optimum_row["hamming_to_optimum"] == 0
     sampled = [n for n, p in zip(rec.names, rec.patterns) if p == dataset.PAPER_OPTIMUM]
     assert study.sampled_as == tuple(sampled) and optimum_row["sampled_as"] == ", ".join(sampled)
@@ -368,7 +380,7 @@ def test_plan_study_answers_the_claims(simulated_set):
     # the straight minimum-jerk reach encodes as 000001111, with P5 exactly on its reference
     straight = claims.loc["straight minimum-jerk reach"]
     assert straight["pattern"] == "000001111" and straight["min_margin"] < 1e-12
-    assert list(study.paths) == [*rec.names, "optimum", "knn", "minimum jerk"]
+    assert list(study.paths) == [*rec.names, "optimum", "rank-weighted", "knn", "minimum jerk"]
     verdict = study.verdict()
     assert len(verdict) == 4 and ("Yes" if sampled else "No") in verdict[0]
     assert "tie" in verdict[3] and study.best_name in verdict[2]
@@ -402,14 +414,14 @@ def test_tracking_error_plot(recordings):
 
 def test_human_arm_replay_starts_at_rest_and_stays_continuous(simulated_set):
     study = plan_study(dataset.PAPER_OPTIMUM, simulated_set, rate=1000.0)
-    run = replay(study.decoded.path)
-    np.testing.assert_array_equal(run.q[0], 0.0)                   # the hanging arm, wrist at D0
-    assert run.tracking_error.max() < 1e-6
+    run = replay(study.smoothest.path)
+    np.testing.assert_array_equal(run.q[0], HUMAN_ARM_REST)        # the rest posture, wrist at D0
+    assert run.tracking_error.max() <= 1e-6
     assert run.ik.converged.mean() > 0.99 and not run.ik.restarted.any()
     assert np.abs(np.diff(run.q, axis=0)).max() < 0.01             # no branch jump between 1 ms samples
 
 
-# --- review fixes: metric ranks, velocity ratio without limits, figure legibility -------------------
+# --- metric ranks, velocity ratio without limits, figure legibility --------------------------------
 
 def _metrics_frame():
     import pandas as pd
@@ -460,7 +472,7 @@ def test_velocity_ratio_is_nan_without_finite_limits(recordings):
 def test_metrics_plot_gives_each_highlight_its_own_colour_and_a_legend(recordings):
     import matplotlib.pyplot as plt
     from matplotlib.colors import to_hex
-    from cpnet_lab.planning.core import plot_metrics
+    from cpnet_lab.planning import plot_metrics
 
     fig = plot_metrics(_metrics_frame(), columns=("peak_to_mean_speed",), highlight=["optimum", "T1", "T4"])
     bars = {label.get_text(): to_hex(patch.get_facecolor())
@@ -473,12 +485,241 @@ def test_metrics_plot_gives_each_highlight_its_own_colour_and_a_legend(recording
 
 def test_fig7_z_label_upright_and_ticks_thinned(recordings):
     import matplotlib.pyplot as plt
-    from cpnet_lab.planning.core import plot_fig7
+    from cpnet_lab.planning import plot_fig7
 
     trajectories, ranks = recordings
     decoded = decode_outcome("000001111", trajectories, ranks, rate=100.0)
-    ax = plot_fig7(decoded, trajectories)
+    ax = plot_fig7(decode_minimum_jerk("000001111", decoded.points[-1], rate=100.0), trajectories).axes[0]
     ax.figure.canvas.draw()
     assert ax.zaxis.label.get_rotation() == 90 and not ax.zaxis.get_rotate_label(ax.zaxis.label.get_text())
     assert len(ax.xaxis.get_major_locator()()) <= 6
     plt.close("all")
+
+
+# --- minimum-jerk decoding, human-likeness and clean replays ---------------------------------------
+
+from fractions import Fraction                                                    # noqa: E402
+
+from cpnet_lab.planning import (JERK_RATIO_LIMIT, START_WINDOW, decode_all_codes,  # noqa: E402
+                                jerk_objective, optimal_trajectory_frame, save_optimal_trajectory, speed_peaks)
+
+
+@pytest.fixture(scope="module")
+def all_codes():
+    return decode_all_codes(TARGET, 3.0)
+
+
+def test_every_code_decodes_to_a_path_that_encodes_back(all_codes):
+    assert len(all_codes) == 512 and list(all_codes)[0] == "000000000"
+    assert all(c.feasible for c in all_codes.values())       # at 5 mm every code is feasible here
+    distance = np.linalg.norm(TARGET)
+    for code, result in all_codes.items():
+        assert "".join(map(str, encode(result.points))) == code
+        gaps = np.linalg.norm(result.points[1:-1], axis=1) - np.arange(1, 10) / 10 * distance
+        assert np.abs(gaps).min() >= 0.005 and result.achieved_margin >= 0.005
+        np.testing.assert_array_equal(result.points[0], 0.0)
+        np.testing.assert_array_equal(result.points[-1], TARGET)
+
+
+def test_decoded_path_is_at_rest_and_passes_its_points_at_equal_times(all_codes):
+    path = all_codes["101010101"].smooth(rate=1000.0)
+    index = np.searchsorted(path.t, path.knot_times)
+    np.testing.assert_allclose(path.position[index], all_codes["101010101"].points, atol=1e-12)
+    assert np.abs(path.velocity[[0, -1]]).max() < 1e-9 and np.abs(path.acceleration[[0, -1]]).max() < 1e-9
+
+
+def test_without_shape_pull_the_decoding_is_straight_and_the_straight_reach_is_its_lower_bound(all_codes):
+    u = TARGET / np.linalg.norm(TARGET)
+    for result in list(all_codes.values())[::37]:
+        off_line = result.points - np.outer(result.points @ u, u)
+        assert np.abs(off_line).max() < 1e-9                     # symmetric problem: on the line D0→target
+        assert result.objective >= 360.0 - 1e-6
+    s = lambda tau: 10 * tau**3 - 15 * tau**4 + 6 * tau**5      # noqa: E731
+    straight = s(np.linspace(0, 1, 11))[:, None] * TARGET
+    assert jerk_objective(straight) == pytest.approx(360.0, abs=1e-6)
+    assert all_codes["000001111"].objective == pytest.approx(jerk_objective(all_codes["000001111"].points))
+
+
+def test_decoding_is_optimal_among_feasible_perturbations(all_codes):
+    rng = make_rng(3)
+    for code in ("000001111", "110011001"):
+        best = all_codes[code]
+        bits = np.array([int(c) for c in code])
+        distance = np.linalg.norm(TARGET)
+        u = TARGET / distance
+        r = np.arange(1, 10) / 10 * distance
+        for _ in range(100):
+            points = best.points.copy()
+            points[1:-1] += rng.normal(scale=0.003, size=(9, 3))
+            for i in range(9):                       # project back onto the code's constraint set
+                if bits[i] == 1:
+                    points[i + 1] += max(0.0, r[i] + 0.005 - points[i + 1] @ u) * u
+                else:
+                    points[i + 1] *= min(1.0, (r[i] - 0.005) / np.linalg.norm(points[i + 1]))
+            assert "".join(map(str, encode(points))) == code
+            assert jerk_objective(points) >= best.objective - 1e-6
+
+
+def test_proxsuite_and_slsqp_agree_on_a_few_codes():
+    for code in ("000001111", "111111111", "010101010"):
+        a = decode_minimum_jerk(code, TARGET, 3.0, rate=None)
+        b = decode_minimum_jerk(code, TARGET, 3.0, rate=None, solver="slsqp")
+        assert a.objective == pytest.approx(b.objective, rel=1e-5)
+        np.testing.assert_allclose(a.points, b.points, atol=1e-6)
+
+
+def test_large_margin_reports_infeasible_codes_with_a_reason():
+    codes = decode_all_codes(TARGET, 3.0, margin=0.06)        # P1's reference is 0.049 m from D0
+    infeasible = [c for c in codes.values() if not c.feasible]
+    assert len(infeasible) == 256 and all(c.code[0] == "0" and c.status == "infeasible" for c in infeasible)
+    assert "P1" in infeasible[0].reason and "0.06" in infeasible[0].reason
+    assert np.isnan(infeasible[0].points).all() and infeasible[0].path is None
+    with pytest.raises(PlanningError, match="no decoded path"):
+        infeasible[0].smooth()
+
+
+def test_shape_weight_pulls_towards_the_mean_shape(recordings):
+    trajectories, _ = recordings
+    mean = trajectories.mean(axis=0)
+    deviation = []
+    for weight in (0.0, 100.0, 1e4):
+        result = decode_minimum_jerk("000001111", TARGET, 3.0, mean_shape=mean, shape_weight=weight, rate=None)
+        deviation.append(np.abs(result.points - mean).max())
+        assert "".join(map(str, encode(result.points))) == "000001111"
+    assert deviation[0] > deviation[1] > deviation[2]
+
+
+def test_plan_study_optimum_is_human_like(simulated_set):
+    study = plan_study(dataset.PAPER_OPTIMUM, simulated_set, rate=200.0)
+    table = metrics_table(study.paths, arm=None)
+    checks = study.human_likeness(table)
+    assert checks["holds"].all()
+    assert int(table.loc["optimum", "speed_peaks"]) == 1
+    assert Fraction(float(table.loc["optimum", "dimensionless_jerk"])) <= \
+        JERK_RATIO_LIMIT * Fraction(MINIMUM_JERK_DIMENSIONLESS_JERK)
+    assert table.loc["optimum", "code_margin"] >= 0.005
+    assert table.loc["minimum jerk", "code_margin"] < 1e-12                 # the P5 tie
+    sentences = study.claim_support(table)
+    assert "supported" in sentences[0] and f"{table.loc['optimum', 'dimensionless_jerk']:.2f}" in sentences[0]
+
+
+def test_speed_peaks_counts_a_two_bump_reach():
+    one = minimum_jerk(np.zeros(3), TARGET, 2.0, 200.0)
+    assert speed_peaks(one) == 1
+    pause = [0.0, 0.2, 0.45, 0.5, 0.5, 0.5, 0.5, 0.55, 0.8, 0.95, 1.0]     # stops half way
+    two = smooth_path(np.outer(pause, TARGET), duration=2.0, rate=200.0)
+    assert speed_peaks(two) >= 2             # the pause, and the spline's overshoot around it
+
+
+@pytest.fixture(scope="module")
+def clean_replays(simulated_set):
+    study = plan_study(dataset.PAPER_OPTIMUM, simulated_set, rate=1000.0)
+    return study, replay(map_to_robot(study.smoothest.path)), replay(study.smoothest.path)
+
+
+def test_both_arms_track_the_smooth_path_from_the_first_millisecond(clean_replays):
+    _, kr210_run, arm_run = clean_replays
+    for run in (kr210_run, arm_run):
+        assert run.tracking_error.max() <= 1e-6 and run.ik.converged.all()
+        summary = run.summary()
+        assert summary["first_ms_tracking_error"] <= 1e-6
+        assert Fraction(run.start_spike_ratio()) <= Fraction(1, 5)
+        speed = run.joint_speed()
+        early = run.t <= START_WINDOW
+        assert speed[early].max() <= 0.2 * speed.max()
+        assert "all" in run.convergence_message() and "converged" in run.convergence_message()
+
+
+def test_kr210_joint_speeds_within_limits(clean_replays):
+    _, kr210_run, _ = clean_replays
+    fractions = kr210_run.velocity_fractions()
+    assert list(fractions.index) == list(KR210.joint_names)
+    np.testing.assert_allclose(fractions.to_numpy(),
+                               np.abs(kr210_run.qd).max(axis=0) / KR210.velocity_limits)
+    assert (fractions < 1).all()
+
+
+def test_replay_takes_the_ik_solver_as_a_parameter(clean_replays):
+    from cpnet_lab.arm import solve_ik
+
+    calls = []
+
+    def counting_solver(table, targets, q0=None, **options):
+        calls.append((table.name, len(targets), options))
+        return solve_ik(table, targets, q0=q0, restarts=0, **options)
+
+    study, _, _ = clean_replays
+    path = smooth_path(study.smoothest.points, duration=1.0, rate=50.0)
+    run = replay(path, solver=counting_solver, tol=1e-10)
+    assert calls == [("human_arm", 51, {"tol": 1e-10})] and run.tracking_error.max() <= 1e-6
+    with pytest.raises(PlanningError, match="solver must be callable"):
+        replay(path, solver="dls")
+
+
+def test_convergence_message_matches_the_numbers():
+    path = smooth_path(reach(), duration=1.0, rate=50.0)
+    run = replay(map_to_robot(path, scale=8.0), restarts=0, max_iterations=30)
+    message = run.convergence_message()
+    missed = int((~run.ik.converged).sum())
+    assert missed > 0 and f"{missed} of {len(run.t)} waypoints missed" in message
+    assert f"{run.tracking_error.max():.2g} m" in message
+
+
+def test_optimal_trajectory_csv(tmp_path, monkeypatch, all_codes):
+    monkeypatch.setenv("CPNET_LAB_DATA", str(tmp_path))
+    path = all_codes["000001111"].smooth(rate=1000.0)
+    written = save_optimal_trajectory(path)
+    import pandas as pd
+
+    frame = pd.read_csv(written)
+    assert list(frame.columns) == ["t", "x", "y", "z"] and written.name == "optimal_trajectory.csv"
+    np.testing.assert_allclose(np.diff(frame["t"]), 1e-3, atol=1e-9)
+    np.testing.assert_allclose(frame.iloc[0][["x", "y", "z"]], 0.0, atol=1e-12)
+    np.testing.assert_allclose(frame.iloc[-1][["x", "y", "z"]], ARM_FROM_KINECT @ TARGET, atol=1e-9)
+    assert written.read_bytes() == save_optimal_trajectory(path).read_bytes()
+    np.testing.assert_allclose(optimal_trajectory_frame(path)[["x", "y", "z"]].to_numpy(),
+                               path.position @ ARM_FROM_KINECT.T)
+
+
+def test_meshcat_scene_is_self_contained():
+    from cpnet_lab.planning import meshcat_replay_html
+
+    path = smooth_path(reach(), duration=1.0, rate=20.0)
+    shown = meshcat_replay_html([replay(map_to_robot(path)), replay(path)], frames=3)
+    assert shown.data.startswith('<div class="cpnet-meshcat-replay"><iframe') and "MeshCat" in shown.data
+    assert "http://" not in shown.data.split("srcdoc=")[1][:2000]          # no page fetched from a server
+    with pytest.raises(PlanningError, match="frames must be an integer >= 2"):
+        meshcat_replay_html([replay(path)], frames=1)
+
+
+def test_jerk_gram_matches_the_sampled_jerk_of_smooth_path(all_codes):
+    for code in ("000001111", "101010101"):
+        result = all_codes[code]
+        path = result.smooth(rate=20000.0)
+        jerk2 = np.sum(path.jerk**2, axis=1)
+        integral = np.sum(0.5 * (jerk2[1:] + jerk2[:-1]) * np.diff(path.t))
+        sampled = path.duration**5 / (2 * np.linalg.norm(TARGET) ** 2) * integral
+        assert sampled == pytest.approx(jerk_objective(result.points), rel=1e-6)
+
+
+def test_minimum_jerk_interpolant_is_c4_at_the_knots(recordings):
+    points = recordings[0][3]
+    quintic = smooth_path(points, duration=2.0, rate=1000.0)
+    from scipy.interpolate import make_interp_spline
+
+    zero = np.zeros(3)
+    spline = make_interp_spline(quintic.knot_times, points, k=5, bc_type=([(1, zero), (2, zero)], [(1, zero), (2, zero)]))
+    for knot in quintic.knot_times[1:-1]:
+        np.testing.assert_allclose(spline(knot - 1e-9, nu=4), spline(knot + 1e-9, nu=4), atol=1e-3)
+        assert np.abs(spline(knot - 1e-9, nu=5) - spline(knot + 1e-9, nu=5)).max() > 1e-3   # C⁴, not C⁵
+    np.testing.assert_allclose(spline(quintic.t, nu=3), quintic.jerk)
+
+
+def test_random_targets_and_codes_decode_back():
+    rng = make_rng(11)
+    for _ in range(25):
+        target = rng.normal(size=3)
+        target *= rng.uniform(0.2, 0.8) / np.linalg.norm(target)
+        code = "".join(map(str, rng.integers(0, 2, size=9)))
+        result = decode_minimum_jerk(code, target, float(rng.uniform(1.0, 5.0)), rate=None)
+        assert "".join(map(str, encode(result.points))) == code and result.achieved_margin >= 0.005
