@@ -16,19 +16,18 @@ import argparse
 import sys
 from pathlib import Path
 
-from cpnet_lab.reproduction import dataset
+from cpnet_lab.reproduction import reconstruction as dataset
 from cpnet_lab import paths
 from cpnet_lab.recordings import simulate
 
-#: Named sets of recordings: set name → (base seed, [(file stem, 9-bit pattern), ...]).
-#: Recording k of a set uses seed base + k.
+#: Named sets of recordings: set name → [(file stem, 9-bit pattern, seed), ...].
 RECORDING_SETS = {
     # Fig. 4 / Table 1: T1 = 000000111, T2 = 111110000, T3 = 111111111; the subject ranks T1 > T3 > T2.
-    "fig4": (2019, [("fig4_T1", "000000111"), ("fig4_T2", "111110000"), ("fig4_T3", "111111111")]),
-    # §4: the 10 scored trajectories (45 comparisons) behind Fig. 6 and Table 2, reconstructed by the
-    # committed search of cpnet_lab.reproduction.dataset (the paper never published them); best first.
-    dataset.RAW_SET: (2020, [(file.removesuffix(".json"), pattern)
-                             for file, _, pattern, _ in dataset.raw_recordings()]),
+    "fig4": [("fig4_T1", "000000111", 2019), ("fig4_T2", "111110000", 2020), ("fig4_T3", "111111111", 2021)],
+    # §4: the 10 judged trajectories (45 comparisons) behind Fig. 6 and Table 2, reconstructed by the
+    # committed search of cpnet_lab.reproduction.search (the paper never published them).
+    dataset.RAW_SET: [(file.removesuffix(".json"), pattern, seed) for (file, _, pattern, _), seed
+                      in zip(dataset.raw_recordings(), dataset.SEEDS)],
 }
 
 MANIFEST = "MANIFEST.sha256"
@@ -57,19 +56,22 @@ How they are made (details in the `cpnet_lab.recordings.simulate` docstring and 
 - guarantee: each file, read with `cpnet_lab.recordings.preprocessing.load_trajectory` and its defaults,
   encodes (Fig. 5) to its pattern (noise is redrawn until it does). That is all that is guaranteed
   after noise. The noise-free plan is detected exactly 3.2 s long with every passing point aimed at
-  ≥ 1.75 cm from its reference; in these files noise moves both: the detected reach lasts
-  2.80–3.40 s (learn10_T9 2.80 s, fig4_T1 2.97 s) and the smallest distance of a passing point
-  from its reference is 0.8–15.3 mm (measured, not guaranteed).
+  ≥ 1.75 cm from its reference; in these files noise moves both (measured by this script on the
+  files it wrote): the detected reach lasts {durations} and the smallest distance of a passing
+  point from its reference is {margins}.
 
 | file | pattern | seed |
 | --- | --- | --- |
 {rows}
 
-`{scores}` holds the subject's comfort scores of the `{raw_set}_*` recordings (higher is more
-comfortable; equal scores give no comparison). Those ten trajectories and their scores are a
-*reconstruction*: the committed, seeded search of `cpnet_lab.reproduction.dataset` found them as ten distinct
-outcomes containing Table 1's, ordered T1 ≻ T3 ≻ T2 as in Fig. 4, on which the paper's Alg. 2 and
-Alg. 3, read literally, give exactly Fig. 6, Table 2 and the optimum.
+`{judgments}` holds the synthetic subject's 45 pairwise judgments of the `{raw_set}_*` recordings
+(`better,worse`, trajectory names) and `{scores}` each recording's score, the number of
+comparisons it wins. The subject (`cpnet_lab.reproduction.subject`) judges by a Bradley-Terry model
+over each recording's human-likeness (deviation from the minimum-jerk reach to the same target).
+Those ten trajectories and the judgments are a *reconstruction*: the committed, seeded search of
+`cpnet_lab.reproduction.search` (`scripts/search_dataset.py`) found them as ten distinct outcomes
+containing Table 1's, with Table 1's comparisons and Fig. 4's T1 ≻ T3 ≻ T2, on which the paper's
+Alg. 2 and Alg. 3, read literally, give exactly Fig. 6, Table 2 and the optimum.
 
 `MANIFEST.sha256` lists the SHA-256 of every file (`sha256sum -c MANIFEST.sha256` checks them;
 so does `tests/test_raw_data.py`).
@@ -78,36 +80,63 @@ so does `tests/test_raw_data.py`).
 
 def planned():
     """[(name, pattern, seed)] for every recording of every set, in order."""
-    out = []
-    for base, entries in RECORDING_SETS.values():
-        out += [(name, pattern, base + k) for k, (name, pattern) in enumerate(entries)]
-    return out
+    return [entry for entries in RECORDING_SETS.values() for entry in entries]
 
 
-def write_recordings(patterns, names, seed, directory):
-    """Simulate and write a named set of recordings into ``directory`` (see simulate.write_recordings).
+def write_recordings(entries, directory):
+    """Simulate and write ``[(name, pattern, seed), ...]`` into ``directory``.
 
     This script is the one writer of data/raw/, so it passes ``allow_raw=True``.
     """
-    return simulate.write_recordings(patterns, names, seed, directory, overwrite=True, allow_raw=True)
+    for name, pattern, seed in entries:
+        simulate.write_recordings([pattern], [name], seed, directory, overwrite=True, allow_raw=True)
 
 
 def write_scores(path: Path) -> None:
-    """Write the subject's scores of the reconstructed set as CSV ``file,name,score``, best first."""
+    """Write the scores (wins) of the reconstructed set as CSV ``file,name,score``."""
     lines = ["file,name,score"] + [f"{file},{name},{score}" for file, name, _, score in dataset.raw_recordings()]
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+def write_judgments(path: Path) -> None:
+    """Write the subject's judgments as CSV ``better,worse``."""
+    lines = ["better,worse"] + [f"{better},{worse}" for better, worse in dataset.JUDGMENTS]
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+def measured(directory: Path) -> tuple[str, str]:
+    """The detected-duration and smallest-margin ranges of the written recordings, as README text."""
+    import numpy as np
+
+    from cpnet_lab.recordings import encoding, preprocessing
+
+    durations, margins = {}, {}
+    for name, _, _ in planned():
+        reach = preprocessing.process_recording(directory / f"{name}.json")
+        durations[name] = reach.segment.end_time - reach.segment.start_time
+        margins[name] = float(np.abs(encoding.encoding_margins(reach.trajectory)).min())
+    low, high = min(durations, key=durations.get), max(durations, key=durations.get)
+    thin = min(margins, key=margins.get)
+    return (f"{durations[low]:.2f}–{durations[high]:.2f} s ({low} {durations[low]:.2f} s, {high} "
+            f"{durations[high]:.2f} s)",
+            f"{min(margins.values()) * 1000:.1f}–{max(margins.values()) * 1000:.1f} mm (smallest: {thin})")
 
 
 def build(directory: Path) -> dict:
     """Write every set, the manifest and the README into ``directory``; return name → sha256."""
     directory.mkdir(parents=True, exist_ok=True)
-    for base, entries in RECORDING_SETS.values():
-        write_recordings([p for _, p in entries], [n for n, _ in entries], base, directory)
+    for entries in RECORDING_SETS.values():
+        write_recordings(entries, directory)
     write_scores(directory / dataset.RAW_SCORES_FILE)
+    write_judgments(directory / dataset.RAW_JUDGMENTS_FILE)
     rows = "\n".join(f"| `{name}.json` | `{pattern}` | {seed} |" for name, pattern, seed in planned())
+    durations, margins = measured(directory)
     (directory / "README.md").write_text(README.format(rows=rows, scores=dataset.RAW_SCORES_FILE,
-                                                       raw_set=dataset.RAW_SET), encoding="utf-8")
-    files = sorted([f"{name}.json" for name, _, _ in planned()] + ["README.md", dataset.RAW_SCORES_FILE])
+                                                       judgments=dataset.RAW_JUDGMENTS_FILE,
+                                                       raw_set=dataset.RAW_SET, durations=durations,
+                                                       margins=margins), encoding="utf-8")
+    files = sorted([f"{name}.json" for name, _, _ in planned()] + ["README.md", dataset.RAW_SCORES_FILE,
+                                                                  dataset.RAW_JUDGMENTS_FILE])
     digests = {f: simulate.sha256(directory / f) for f in files}
     (directory / MANIFEST).write_text("".join(f"{d}  {f}\n" for f, d in digests.items()), encoding="utf-8")
     return digests

@@ -1,42 +1,52 @@
-"""Rerun the seeded search that reconstructed the 10-trajectory data set (cpnet_lab.reproduction.dataset).
+"""Rerun the seeded search that reconstructed the 10-reach data set (cpnet_lab.reproduction.search).
 
-    .venv/bin/python scripts/search_dataset.py                 # the committed seed and length
-    .venv/bin/python scripts/search_dataset.py --seed 8 --iterations 8000 --refine-iterations 0
+    .venv/bin/python scripts/search_dataset.py              # the committed seed and lengths (~30 s)
+    .venv/bin/python scripts/search_dataset.py --seed 3 --no-recordings
+
+Prints the violations, the (alpha1, alpha2) window, the three targets and whether the result is
+the committed data set (cpnet_lab.reproduction.reconstruction).
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 
-from cpnet_lab.reproduction import dataset
+import numpy as np
+
+from cpnet_lab.reproduction import reconstruction, search
 
 
-def main() -> None:
+def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seed", type=int, default=dataset.SEARCH_SEED)
-    parser.add_argument("--iterations", type=int, default=dataset.SEARCH_ITERATIONS)
-    parser.add_argument("--refine-iterations", type=int,
-                        default=dataset.SEARCH_REFINE_ITERATIONS)
-    parser.add_argument("--optimum-weight", type=float, default=dataset.SEARCH_OPTIMUM_WEIGHT)
-    args = parser.parse_args()
-    result = dataset.search_dataset(seed=args.seed, iterations=args.iterations,
-                                    refine_iterations=args.refine_iterations,
-                                    optimum_weight=args.optimum_weight)
-    score = result.score
-    print(f"violations: {result.violations}; plausibility score {score.total:.3f} = tau "
-          f"{score.tau:.3f} + optimum term {score.optimum_term:.3f} (rank "
-          f"{score.optimum_rank}) + window term {score.window_term:.3f} (area "
-          f"{score.window_area:.4f})")
-    print(f"recommended alpha1 = {result.alpha1:.4f}, alpha2 = {result.alpha2:.4f}; alpha2 "
-          f"interval [{result.alpha2_interval[0]:.4f}, {result.alpha2_interval[1]:.4f})")
-    if result.violations == 0:
-        for a1_low, a1_high, a2_low, a2_high in dataset.reproduction_window(result.ranking):
-            print(f"exact reproduction for alpha1 in [{a1_low:.4f}, {a1_high:.4f}), "
-                  f"alpha2 in [{a2_low:.4f}, {a2_high:.4f})")
-    print("ranking, best first:", " > ".join(result.ranking))
-    print("committed data set matches:", list(result.ranking) == list(dataset.OUTCOMES))
-    print("committed score:", f"{dataset.plausibility_score(dataset.OUTCOMES).total:.3f}")
+    parser.add_argument("--seed", type=int, default=reconstruction.SEARCH_SEED)
+    parser.add_argument("--iterations", type=int, default=600)
+    parser.add_argument("--refine-iterations", type=int, default=300)
+    parser.add_argument("--recording-iterations", type=int, default=300)
+    parser.add_argument("--no-recordings", action="store_true", help="skip phase 3 (planned likeness only)")
+    args = parser.parse_args(argv)
+    result = search.search_dataset(seed=args.seed, iterations=args.iterations,
+                                   refine_iterations=args.refine_iterations,
+                                   recording_iterations=args.recording_iterations,
+                                   recordings=not args.no_recordings)
+    d = result.deficits
+    print(f"violations: {result.violations}; best energies per phase: {result.energies}")
+    for a1_low, a1_high, a2_low, a2_high in result.window.rectangles:
+        print(f"exact reproduction for alpha1 in [{a1_low}, {a1_high}), alpha2 in [{a2_low}, {a2_high})")
+    print(f"window area {result.window.area:.4f}; recommended (alpha1, alpha2) = {result.window.recommended()}")
+    print(f"targets: optimum wins {d['wins']} (need >= {search.TARGETS['optimum_wins']}); "
+          f"agreement {d['agree']}/{len(result.judgments)} = {d['agree'] / len(result.judgments):.3f} "
+          f"(need >= {search.TARGETS['agreement']}); log-likelihood {d['ll']:.2f}, "
+          f"{d['log_likelihood']:.2f} below the {search.TARGETS['percentile']:g}th-percentile threshold")
+    codes = set(result.codes)
+    index = dict(zip(reconstruction.NAMES, reconstruction.OUTCOMES))
+    committed = {(index[b], index[w]) for b, w in reconstruction.JUDGMENTS}
+    found = {(result.codes[w], result.codes[l]) for w, l in np.asarray(result.judgments).tolist()}
+    same = codes == set(reconstruction.OUTCOMES) and found == committed
+    print("codes:", " ".join(result.codes))
+    print("committed data set matches:", same)
+    return 0 if result.violations == 0 else 1
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

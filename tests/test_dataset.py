@@ -1,136 +1,164 @@
-"""The reconstructed data set reproduces Fig. 6, Table 2 and the optimum; the search is seeded."""
+"""The reconstructed data set reproduces Fig. 6, Table 2 and the optimum; feasibility is one definition."""
+
+from fractions import Fraction
 
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 
-from cpnet_lab.reproduction import dataset as D
-from cpnet_lab.learning import core as L
 from cpnet_lab.errors import InputError
+from cpnet_lab.learning import EvidenceCounts, PreferenceDatabase, learn, learn_cpt
+from cpnet_lab.reproduction import dataset as D
+from cpnet_lab.reproduction import feasibility as F
+from cpnet_lab.reproduction import search as S
 
 
-def test_data_set_contains_table1_and_respects_the_orders():
-    assert len(set(D.OUTCOMES)) == 10
-    assert set(D.TABLE1_OUTCOMES) <= set(D.OUTCOMES)
-    assert D.orders_hold(D.OUTCOMES) == []
+def test_data_set_contains_table1_and_respects_the_printed_orders():
+    assert len(set(D.OUTCOMES)) == 10 and set(D.TABLE1_OUTCOMES) <= set(D.OUTCOMES)
+    db = D.database()
+    assert len(db) == 45 and D.orders_hold(db) == []
     named = dict(zip(D.NAMES, D.OUTCOMES))
     assert all(named[k] == v for k, v in D.FIG4.items())
-    assert list(D.SCORES) == sorted(D.SCORES, reverse=True)
-    assert len(D.database()) == 45
+    assert {frozenset(p) for p in D.JUDGMENTS} == {frozenset((a, b)) for i, a in enumerate(D.NAMES)
+                                                    for b in D.NAMES[i + 1:]}
+    assert list(D.SCORES) == list(D.wins()) and list(D.SCORES) == sorted(D.SCORES, reverse=True)
+    assert D.SEEDS == tuple(3000 + int(c, 2) for c in D.OUTCOMES)
 
 
-def test_literal_learner_reproduces_the_paper():
-    check = D.check_reproduction(D.OUTCOMES, D.ALPHA1, D.ALPHA2)
+@pytest.mark.parametrize("kind, alphas", [("judgments", (D.ALPHA1, D.ALPHA2)),
+                                          ("ranking", (D.RANKING_ALPHA1, D.RANKING_ALPHA2))])
+def test_literal_learner_reproduces_the_paper(kind, alphas):
+    check = D.check_reproduction(D.database(kind), *alphas)
     assert check.ok, check
     assert check.optimum == D.PAPER_OPTIMUM == "000001111"
 
 
-def _grid_inside(segment, k=4):
-    a1_low, a1_high, a2_low, a2_high = segment
-    return [(a1_low + (a1_high - a1_low) * i / k, a2_low + (a2_high - a2_low) * j / k)
-            for i in range(k) for j in range(k)]
+def test_window_is_the_one_in_the_errata_and_contains_the_recommended_point():
+    window = D.reproduction_window(D.database())
+    assert window.rectangles == [(Fraction(0), Fraction(8, 15), Fraction(2, 3), Fraction(3, 4))]
+    assert window.recommended() == (D.ALPHA1, D.ALPHA2)
+    assert f"{window.area:.4f}" == "0.0444"
+    text = " ".join(e.ours for e in D.ERRATA)
+    assert "α1 in [0, 8/15) and α2 in [2/3, 3/4) (area 0.0444)" in text
 
 
-def test_reproduction_holds_on_the_window():
-    segments = D.reproduction_window()
-    assert segments
-    for segment in segments:
-        for alpha1, alpha2 in _grid_inside(segment):
-            assert D.check_reproduction(D.OUTCOMES, alpha1, alpha2).ok, (alpha1, alpha2)
-    assert any(s[0] <= D.ALPHA1 < s[1] and s[2] <= D.ALPHA2 < s[3] for s in segments)
+def _cells(counts):
+    a1, a2 = F.breakpoints(counts)
+    e1, e2 = a1 + [Fraction(1)], a2 + [Fraction(1)]
+    return [((l1 + h1) / 2, (l2 + h2) / 2) for l1, h1 in zip(e1, e1[1:]) for l2, h2 in zip(e2, e2[1:])]
 
 
-def test_outside_the_window_the_structure_changes():
-    segments = D.reproduction_window()
-    a1_low, a1_high, a2_low, a2_high = max(segments, key=lambda s: s[3] - s[2])
-    alpha1 = (a1_low + a1_high) / 2
-    assert not D.check_reproduction(D.OUTCOMES, alpha1, a2_high).structure_ok
-    assert not D.check_reproduction(D.OUTCOMES, alpha1, a2_high + 0.01).structure_ok
-    if a2_low > 0:
-        assert not D.check_reproduction(D.OUTCOMES, alpha1, a2_low - 1e-9).structure_ok
-    # past the largest alpha1 of the window a child of Fig. 6 is no longer comparable
-    top = max(s[1] for s in segments)
-    assert not D.check_reproduction(D.OUTCOMES, top, D.ALPHA2).structure_ok
+def test_window_agrees_with_check_reproduction_on_every_cell_and_a_grid():
+    db = D.database()
+    counts = EvidenceCounts(db)
+    window = D.reproduction_window(counts)
+    for a1, a2 in _cells(counts):
+        assert window.contains(a1, a2) == D.check_reproduction(counts, float(a1), float(a2)).ok
+    for a1 in np.linspace(0, 1, 11):
+        for a2 in np.linspace(0.5, 0.99, 15):
+            assert window.contains(a1, a2) == D.check_reproduction(counts, a1, a2).ok, (a1, a2)
 
 
-def test_window_agrees_with_the_learner_on_a_grid():
-    """The window is exact up to cycle-dropped extras: inside -> Fig. 6; Fig. 6 outside
-    only where an extra dependency was dropped for a cycle."""
-    from cpnet_lab.learning.core import learn
-    counts = L.EvidenceCounts(D.database())
-    segments = D.reproduction_window()
-    for alpha1 in np.linspace(0, 1, 21):
-        for alpha2 in np.linspace(0.5, 1, 51):
-            inside = any(s[0] <= alpha1 < s[1] and s[2] <= alpha2 < s[3] for s in segments)
-            learned = learn(counts, alpha1, alpha2)
-            fig6 = learned.parents == D.FIG6_PARENTS
-            if inside:
-                assert fig6, (alpha1, alpha2)
-            elif fig6:
-                assert learned.structure.dropped, (alpha1, alpha2)
+def test_the_review_set_with_a_cycle_step_is_feasible():
+    """A ranking whose Fig. 6 needs Alg. 2's cycle removal (P1 -> P6 ties P6 -> P1) is feasible."""
+    ranking = S.START
+    window = D.reproduction_window(ranking)
+    assert window
+    a1, a2 = window.recommended()
+    learned = learn(PreferenceDatabase.from_ranking(list(ranking)), a1, a2)
+    assert learned.structure.dropped and D.check_reproduction(ranking, a1, a2).ok
 
 
-def test_structure_margin_agrees_with_the_learner():
-    counts = L.EvidenceCounts(D.database())
-    violations, margin, alpha1, low, high = D._structure_margin(counts)
-    assert violations == 0 and margin > 0
-    assert low <= D.ALPHA2 < high or any(seg[2] <= D.ALPHA2 < seg[3]
-                                         for seg in D.reproduction_window())
-    rows = np.array([D._bits(o) for o in D.OUTCOMES])
-    assert D._table2_violations(rows) == (0, 0.0)
+def _random_db(seed, k=8):
+    rng = np.random.default_rng(seed)
+    codes = [format(int(v), "09b") for v in rng.choice(512, size=k - 5, replace=False)]
+    codes = list(dict.fromkeys(list(D.TABLE1_OUTCOMES) + codes))
+    order = list(rng.permutation(len(codes)))
+    return PreferenceDatabase.from_ranking([codes[i] for i in order])
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 10_000))
+def test_property_window_equals_check_on_random_sets(seed):
+    db = _random_db(seed)
+    counts = EvidenceCounts(db)
+    distance = D.reproduction_distance(counts)
+    window = distance.window
+    assert (distance.violations == 0) == bool(window)
+    for a1, a2 in _cells(counts)[::3]:
+        assert window.contains(a1, a2) == D.check_reproduction(counts, float(a1), float(a2)).ok
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 10_000))
+def test_property_window_on_random_judgments_containing_table1(seed):
+    """Random non-transitive judgments with the printed orders: window and check agree."""
+    rng = np.random.default_rng(seed)
+    state = S._start(rng, 5, S.planned_likeness, None)
+    flips = [p for p in range(45) if p not in S._fixed_pairs(state.codes)]
+    wins = list(state.first_wins)
+    for p in rng.choice(flips, size=8, replace=False):
+        wins[p] = not wins[p]
+    db = S.judgment_database(state.codes, S.SearchState(state.codes, tuple(wins)).judgments())
+    counts = EvidenceCounts(db)
+    window = D.reproduction_window(counts)
+    for a1, a2 in _cells(counts)[::4]:
+        assert window.contains(a1, a2) == D.check_reproduction(counts, float(a1), float(a2)).ok
+
+
+def test_alpha_free_part_is_learn_cpt():
+    """The window's Alg. 3 step is the learner's learn_cpt on Fig. 6's parents (no second Alg. 3)."""
+    db = D.database()
+    learned = learn(db, D.ALPHA1, D.ALPHA2)
+    assert learned.cpt.rows == learn_cpt(db, D.FIG6_PARENTS).rows
+    assert F._alpha_free_problems(db, learned.cpt.options) == 0
+
+
+def test_check_reports_what_is_wrong():
+    check = D.check_reproduction(D.database(), D.ALPHA1, 0.9)
+    assert not check.ok and check.violations >= 1 and check.missing_edges
+    bad = D.check_reproduction(["111111111", "000000111", "000001111", "111110000", "111100000"], 0.2, 0.7)
+    assert "000000111 is not judged better than 111111111" in bad.order_problems and not bad.orders_ok
+    assert D.orders_hold(["111111111", "000000111"])[0] == "000000111 must rank above 111111111"
+    with pytest.raises(InputError, match="best-first ranking"):
+        D.check_reproduction("000001111", 0.2, 0.7)
+    with pytest.raises(InputError, match="strict=True"):
+        D.reproduction_window(D.database(), strict=False)
 
 
 def test_search_is_seeded_and_short_runs_are_deterministic():
-    a = D.search_dataset(seed=1, iterations=40)
-    b = D.search_dataset(seed=1, iterations=40)
-    assert (a.ranking, a.violations, a.plausibility) == (b.ranking, b.violations, b.plausibility)
-    assert set(D.TABLE1_OUTCOMES) <= set(a.ranking) and len(set(a.ranking)) == 10
-    with pytest.raises(InputError, match="iterations must be positive"):
-        D.search_dataset(iterations=0)
+    a = S.search_dataset(seed=1, iterations=15, refine_iterations=5, recordings=False, draws=50)
+    b = S.search_dataset(seed=1, iterations=15, refine_iterations=5, recordings=False, draws=50)
+    assert a.codes == b.codes and (a.judgments == b.judgments).all() and a.violations == b.violations
+    assert set(D.TABLE1_OUTCOMES) <= set(a.codes) and len(set(a.codes)) == 10
+    fixed = S._fixed_pairs(a.codes)
+    db = S.judgment_database(a.codes, a.judgments)
+    assert D.orders_hold(db) == [] and len(fixed) == len(D.REQUIRED_ORDERS) == 4
 
 
-def test_comfort_and_plausibility():
-    assert D.comfort("000001111") > D.comfort("010101010")
-    assert D.plausibility(["000000000", "010101010"]) == 1.0
-    assert D.plausibility(["010101010", "000000000"]) == -1.0
-    assert -1 <= D.plausibility(D.OUTCOMES) <= 1
-    with pytest.raises(InputError):
-        D.plausibility(["000000000"])
+@pytest.mark.parametrize("kwargs, fragment", [
+    ({"iterations": 0}, "iterations must be positive"),
+    ({"iterations": 2.5}, "iterations must be an integer"),
+    ({"refine_iterations": -1}, "refine_iterations must be an integer >= 0"),
+    ({"draws": True}, "draws must be an integer"),
+    ({"start": ("000001111",) * 10}, "start must be distinct codes"),
+])
+def test_search_bad_input(kwargs, fragment):
+    with pytest.raises(InputError, match=fragment):
+        S.search_dataset(recordings=False, **kwargs)
+
+
+def test_one_annealing_loop_finds_a_minimum():
+    rng = np.random.default_rng(0)
+    best, energy, info = S.anneal(10, lambda x: (float(x * x), x), lambda x, r: x + int(r.choice([-1, 1])),
+                                  300, 5.0, rng)
+    assert best == 0 and energy == 0.0 and info == 0
 
 
 def test_raw_recordings_listing():
     rows = D.raw_recordings()
     assert [r[2] for r in rows] == list(D.OUTCOMES)
-    assert rows[0][0] == f"learn10_{D.NAMES[0]}.json" and rows[-1][1] == "T2"
+    assert rows[0][0] == f"learn10_{D.NAMES[0]}.json"
     assert {r[1]: r[2] for r in rows}["T1"] == D.FIG4["T1"]
-
-
-def test_plausibility_score_is_documented_sum():
-    score = D.plausibility_score(D.OUTCOMES)
-    assert score.tau == pytest.approx(D.plausibility(D.OUTCOMES))
-    assert score.optimum_rank == D.OUTCOMES.index(D.PAPER_OPTIMUM) + 1
-    assert score.optimum_term == pytest.approx((10 - score.optimum_rank) / 9)
-    area = sum((s[1] - s[0]) * (s[3] - s[2]) for s in D.reproduction_window())
-    assert score.window_area == pytest.approx(area) and area > 0
-    assert score.window_term == pytest.approx(min(1.0, area / D.WINDOW_FULL_AREA))
-    assert score.total == pytest.approx(score.tau + score.optimum_term + score.window_term)
-    assert D.SEARCH_SCORE == pytest.approx(score.total, abs=5e-4)
-    assert D.optimum_rank(["111111111", "000001111"]) == 2
-    assert D.optimum_rank(["111111111"]) == 2                 # absent: one past the end
-
-
-def test_refinement_keeps_feasibility_and_never_lowers_the_score():
-    start = D.search_dataset(seed=3, iterations=30)
-    refined = D.search_dataset(seed=3, iterations=30, refine_iterations=30)
-    assert refined.phase1_ranking == start.ranking
-    if start.violations == 0:
-        assert refined.violations == 0
-        assert refined.score.total >= start.score.total
-    with pytest.raises(InputError, match="refine_iterations"):
-        D.search_dataset(iterations=5, refine_iterations=-1)
-    with pytest.raises(InputError, match="optimum_weight"):
-        D.search_dataset(iterations=5, optimum_weight=float("nan"))
-
-
-def test_recommended_alpha1_is_the_window_centre():
-    (low, high, _, _), = D.reproduction_window()
-    assert abs(D.ALPHA1 - (low + high) / 2) < 0.01
+    with pytest.raises(InputError, match="kind must be one of"):
+        D.stored("scores")

@@ -75,6 +75,9 @@ def test_reconstructed_set_matches_the_data_set_and_its_scores():
         rows = list(csv.DictReader(handle))
     expected = dataset.raw_recordings()
     assert [(r["file"], r["name"], int(r["score"])) for r in rows] == [(f, n, s) for f, n, _, s in expected]
+    with (RAW / dataset.RAW_JUDGMENTS_FILE).open(newline="") as handle:
+        judged = [(r["better"], r["worse"]) for r in csv.DictReader(handle)]
+    assert tuple(judged) == dataset.JUDGMENTS
     for file, name, pattern, _ in expected:
         code = encoding.pattern_to_string(encoding.encode(preprocessing.load_trajectory(RAW / file)))
         assert code == pattern, f"{file} encodes to {code}, the data set says {pattern}"
@@ -92,6 +95,5 @@ def test_documented_durations_and_margins_are_those_of_the_files():
             margins.append(np.abs(encoding.encoding_margins(reach.trajectory)).min())
     stated = f"{min(durations):.2f}–{max(durations):.2f} s"
     margin_range = f"{min(margins) * 1000:.1f}–{max(margins) * 1000:.1f} mm"
-    for text in ((RAW / "README.md").read_text(), _script().README, simulate.__doc__):
-        assert stated in text and margin_range in text, (stated, margin_range)
-    assert f"{min(durations):.2f}–{max(durations):.2f} s" == "2.80–3.40 s"
+    readme = (RAW / "README.md").read_text()
+    assert stated in readme and margin_range in readme, (stated, margin_range)

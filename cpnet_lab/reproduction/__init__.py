@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
-from cpnet_lab.reproduction import dataset
+from cpnet_lab.reproduction import published, feasibility, subject, reconstruction, search, dataset
 from cpnet_lab.reproduction.dataset import (
     TABLE1_OUTCOMES, TABLE1_PAIRS, FIG4, FIG6_PARENTS, TABLE2_ROWS, PAPER_OPTIMUM, OUTCOMES, NAMES,
-    SCORES, ALPHA1, ALPHA2, SEARCH_SEED, database, comfort, plausibility, Plausibility,
-    plausibility_score, optimum_rank, reproduction_window, SCORE_WEIGHTS, WINDOW_FULL_AREA,
-    SEARCH_SCORE, Check, check_reproduction, SearchResult, search_dataset,
+    SCORES, JUDGMENTS, ALPHA1, ALPHA2, SEARCH_SEED, SUBJECT, database, orders_hold, reproduction_window,
+    reproduction_distance, Window, Check, check_reproduction, SearchResult, search_dataset, Subject,
+    human_likeness, summarise,
 )
 from cpnet_lab.reproduction import sources
-from cpnet_lab.reproduction.sources import RECORDED_SOURCES, SIMULATED_SEED, RecordedSet, recorded_trajectories
+from cpnet_lab.reproduction.sources import (
+    SOURCES, RECORDED_SOURCES, SIMULATED_SEED, RecordedSet, recorded_trajectories, DataSet, load_data,
+)
 from cpnet_lab.reproduction import pipeline
 from cpnet_lab.reproduction.pipeline import (
     Reproduction, reproduce_paper, load_raw_database,
@@ -27,4 +29,17 @@ from cpnet_lab.reproduction.explorer import (
     Rendering, render, AlphaExplorer, alpha_explorer,
 )
 
-__all__ = ['dataset', 'sources', 'RECORDED_SOURCES', 'SIMULATED_SEED', 'RecordedSet', 'recorded_trajectories', 'pipeline', 'plots', 'explorer', 'TABLE1_OUTCOMES', 'TABLE1_PAIRS', 'FIG4', 'FIG6_PARENTS', 'TABLE2_ROWS', 'PAPER_OPTIMUM', 'OUTCOMES', 'NAMES', 'SCORES', 'ALPHA1', 'ALPHA2', 'SEARCH_SEED', 'database', 'comfort', 'plausibility', 'Plausibility', 'plausibility_score', 'optimum_rank', 'reproduction_window', 'SCORE_WEIGHTS', 'WINDOW_FULL_AREA', 'SEARCH_SCORE', 'Check', 'check_reproduction', 'SearchResult', 'search_dataset', 'Reproduction', 'reproduce_paper', 'load_raw_database', 'PHASE_CLASSES', 'OPTION_CHOICES', 'structure_class', 'comparisons_frame', 'definitions_table', 'plot_g3_heatmap', 'plot_cpnet', 'PhaseMap', 'phase_map', 'plot_alpha_phase_map', 'options_table', 'alg3_contributions', 'alg3_steps', 'flagged_rows', 'sweep_steps', 'table2_comparison', 'plot_table2', 'rule_comparison', 'Rendering', 'render', 'AlphaExplorer', 'alpha_explorer']
+
+
+__all__ = ['published', 'feasibility', 'subject', 'reconstruction', 'search', 'dataset', 'sources',
+           'SOURCES', 'RECORDED_SOURCES', 'SIMULATED_SEED', 'RecordedSet', 'recorded_trajectories',
+           'DataSet', 'load_data', 'pipeline', 'plots', 'explorer', 'TABLE1_OUTCOMES', 'TABLE1_PAIRS',
+           'FIG4', 'FIG6_PARENTS', 'TABLE2_ROWS', 'PAPER_OPTIMUM', 'OUTCOMES', 'NAMES', 'SCORES',
+           'JUDGMENTS', 'ALPHA1', 'ALPHA2', 'SEARCH_SEED', 'SUBJECT', 'database', 'orders_hold',
+           'reproduction_window', 'reproduction_distance', 'Window', 'Check', 'check_reproduction',
+           'SearchResult', 'search_dataset', 'Subject', 'human_likeness', 'summarise', 'Reproduction',
+           'reproduce_paper', 'load_raw_database', 'PHASE_CLASSES', 'OPTION_CHOICES', 'structure_class',
+           'comparisons_frame', 'definitions_table', 'plot_g3_heatmap', 'plot_cpnet', 'PhaseMap',
+           'phase_map', 'plot_alpha_phase_map', 'options_table', 'alg3_contributions', 'alg3_steps',
+           'flagged_rows', 'sweep_steps', 'table2_comparison', 'plot_table2', 'rule_comparison',
+           'Rendering', 'render', 'AlphaExplorer', 'alpha_explorer']
