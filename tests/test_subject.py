@@ -72,6 +72,13 @@ def shipped():
     return summarise(D.SUBJECT, h, judgments, recorded.patterns.index(D.PAPER_OPTIMUM)), h, judgments
 
 
+def test_subject_targets_is_the_same_computation(shipped):
+    targets = D.subject_targets("raw")
+    assert targets.summary == shipped[0] and targets.source == "raw"
+    assert targets.table()["met"].all()
+    assert targets.frame["wins"].sum() == 45
+
+
 def test_the_three_targets_hold_on_the_shipped_recordings_and_judgments(shipped):
     summary, h, judgments = shipped
     assert summary.optimum_wins >= TARGETS["optimum_wins"]
