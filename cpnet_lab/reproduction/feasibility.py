@@ -43,7 +43,7 @@ from cpnet_lab.learning import (
 from cpnet_lab.reproduction.published import FIG6_PARENTS, PAPER_OPTIMUM, TABLE2_ROWS, orders_hold
 
 __all__ = ["Check", "check_reproduction", "check_learned", "Window", "reproduction_window",
-           "as_database", "breakpoints", "Distance", "reproduction_distance"]
+           "as_database", "breakpoints", "Distance", "reproduction_distance", "structure_window", "table2_holds"]
 
 
 @dataclass
@@ -282,11 +282,11 @@ def _scan(counts: EvidenceCounts, opts: LearningOptions):
     return rectangles, cells, fewest
 
 
-def _alpha_free_problems(db: PreferenceDatabase, opts: LearningOptions) -> int:
-    """Table 2 rows and optimum that Fig. 6's CPTs get wrong, plus violated orders."""
+def _alpha_free_problems(db: PreferenceDatabase, opts: LearningOptions, orders: bool = True) -> int:
+    """Table 2 rows and optimum that Fig. 6's CPTs get wrong, plus violated orders (if ``orders``)."""
     cpt = learn_cpt(db, FIG6_PARENTS, opts)
     optimum = "".join("?" if v is None else str(v) for v in optimal_sweep(cpt, db.attributes).values())
-    return len(_table2_mismatches(cpt)) + (optimum != PAPER_OPTIMUM) + len(orders_hold(db))
+    return len(_table2_mismatches(cpt)) + (optimum != PAPER_OPTIMUM) + (len(orders_hold(db)) if orders else 0)
 
 
 @dataclass
@@ -306,7 +306,8 @@ class Distance:
     window: Window
 
 
-def reproduction_distance(source, options: LearningOptions | None = None, **overrides) -> Distance:
+def reproduction_distance(source, options: LearningOptions | None = None, orders: bool = True,
+                          **overrides) -> Distance:
     """The search's feasibility measure: :class:`Distance` of a data set (same learner code).
 
     Parameters
@@ -314,6 +315,9 @@ def reproduction_distance(source, options: LearningOptions | None = None, **over
     source : sequence of outcomes, PreferenceDatabase or EvidenceCounts
     options, **overrides
         Learner options.
+    orders : bool
+        Require Table 1's and Fig. 4's comparisons (default); False checks only
+        what the learner gives (Fig. 6, Table 2, optimum).
 
     Returns
     -------
@@ -323,12 +327,37 @@ def reproduction_distance(source, options: LearningOptions | None = None, **over
     counts = source if isinstance(source, EvidenceCounts) else EvidenceCounts(db)
     opts = _options_of(options, overrides)
     rectangles, cells, fewest = _scan(counts, opts)
-    other = _alpha_free_problems(db, opts)
+    other = _alpha_free_problems(db, opts, orders)
     window = Window(rectangles if other == 0 else [], cells)
     return Distance(fewest + other, window)
 
 
-def reproduction_window(source, options: LearningOptions | None = None, **overrides) -> Window:
+def structure_window(source, options: LearningOptions | None = None, **overrides) -> Window:
+    """Every (alpha1, alpha2) at which Alg. 2 alone gives Fig. 6's structure (CPTs not checked).
+
+    Parameters
+    ----------
+    source : sequence of outcomes, PreferenceDatabase or EvidenceCounts
+    options, **overrides
+        Learner options.
+
+    Returns
+    -------
+    Window
+    """
+    db = as_database(source)
+    counts = source if isinstance(source, EvidenceCounts) else EvidenceCounts(db)
+    rectangles, cells, _ = _scan(counts, _options_of(options, overrides))
+    return Window(rectangles, cells)
+
+
+def table2_holds(source, options: LearningOptions | None = None, **overrides) -> bool:
+    """Whether Alg. 3 on Fig. 6's parents gives Table 2's printed rows and the optimum (no thresholds)."""
+    return _alpha_free_problems(as_database(source), _options_of(options, overrides), orders=False) == 0
+
+
+def reproduction_window(source, options: LearningOptions | None = None, orders: bool = True,
+                        **overrides) -> Window:
     """Every (alpha1, alpha2) at which :func:`check_reproduction` is ok, computed exactly.
 
     Parameters
@@ -338,6 +367,8 @@ def reproduction_window(source, options: LearningOptions | None = None, **overri
     options, **overrides
         Learner options (strict tests are assumed for the cell argument; a
         non-strict reading raises InputError).
+    orders : bool
+        Also require Table 1's and Fig. 4's comparisons (default).
 
     Returns
     -------
@@ -349,4 +380,4 @@ def reproduction_window(source, options: LearningOptions | None = None, **overri
     >>> reproduction_window(["000001111", "111111111", "000000111"]).area
     0.0
     """
-    return reproduction_distance(source, options, **overrides).window
+    return reproduction_distance(source, options, orders, **overrides).window
