@@ -1,0 +1,444 @@
+"""Minimum-jerk reaches planned for a requested Fig. 5 code (noise-free), and the reachability check.
+
+Used by :mod:`cpnet_lab.recordings.simulate` (see its docstring for the protocol).
+
+Examples
+--------
+>>> import numpy as np
+>>> from cpnet_lab.recordings.synthetic_plan import minimum_jerk_through
+>>> path = minimum_jerk_through([0.0, 1.0], [np.zeros(3), np.ones(3)])
+>>> path(np.array([0.5])).round(3).tolist()
+[[0.5, 0.5, 0.5]]
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from cpnet_lab.arm import kinematics
+from cpnet_lab.errors import InputError
+from cpnet_lab.recordings import encoding
+from cpnet_lab.recordings import preprocessing
+from cpnet_lab.recordings import readers as recording
+from cpnet_lab.recordings.synthetic_sensor import DEFAULT_TARGET, FPS, KinectPlacement, _arm_lengths, rest_wrist
+
+__all__ = ["ReachPlan", "EDGE_PROFILES", "minimum_jerk_through", "plan_reach", "arm_reachable"]
+
+# --- minimum jerk ----------------------------------------------------------------------------------
+
+
+#: j! / (j - d)! for derivative d (rows) of the power u^j (columns), j = 0..5.
+_FALLING = np.array([[float(np.prod(np.arange(j - d + 1, j + 1))) if j >= d else 0.0 for j in range(6)]
+                     for d in range(5)])
+
+
+def minimum_jerk_through(knot_times, knot_points, start_velocity=None, end_velocity=None):
+    """Minimum-jerk trajectory through points at fixed times, at rest at both ends (Flash & Hogan 1985).
+
+    Minimising the integrated squared jerk with the positions fixed at the knot
+    times and zero velocity and acceleration at the first and last knot gives a
+    piecewise quintic, continuous up to the 4th derivative at interior knots.
+    With two knots it is the classic ``10 s³ − 15 s⁴ + 6 s⁵`` reach.
+
+    Parameters
+    ----------
+    knot_times : array_like, shape (m + 1,)
+        Strictly increasing times, seconds.
+    knot_points : array_like, shape (m + 1, d)
+        Positions at those times, metres.
+    start_velocity, end_velocity : array_like, shape (d,), optional
+        Velocity (m/s) at the first and last knot; default zero (at rest). The
+        acceleration there is always zero. With two knots and one velocity given
+        this is the unique quintic joining rest to a moving state.
+
+    Returns
+    -------
+    callable
+        ``f(t) -> positions`` of shape ``(len(t), d)``; before the first knot it
+        returns the first point, after the last the last point.
+    """
+    t = np.asarray(knot_times, dtype=float)
+    p = np.asarray(knot_points, dtype=float)
+    if t.ndim != 1 or p.ndim != 2 or p.shape[0] != t.shape[0] or t.shape[0] < 2:
+        raise InputError(f"need knot_times (m+1,) and knot_points (m+1, d), got {t.shape}, {p.shape}")
+    if np.any(np.diff(t) <= 0):
+        raise InputError(f"knot times must increase strictly, got {t.tolist()}")
+    m = t.shape[0] - 1
+    h = np.diff(t)
+
+    def row(u, derivative):
+        powers = np.arange(6) - derivative
+        return np.where(powers >= 0, _FALLING[derivative] * float(u) ** np.maximum(powers, 0), 0.0)
+
+    a = np.zeros((6 * m, 6 * m))
+    b = np.zeros((6 * m, p.shape[1]))
+    r = 0
+    ends = [np.zeros(p.shape[1]) if v is None else np.asarray(v, dtype=float).reshape(p.shape[1])
+            for v in (start_velocity, end_velocity)]
+    for d in range(3):  # start: position, velocity (zero = at rest), zero acceleration
+        a[r, 0:6] = row(0.0, d)
+        b[r] = p[0] if d == 0 else (ends[0] if d == 1 else 0.0)
+        r += 1
+    for d in range(3):  # end likewise
+        a[r, 6 * (m - 1):6 * m] = row(h[-1], d)
+        b[r] = p[-1] if d == 0 else (ends[1] if d == 1 else 0.0)
+        r += 1
+    for i in range(1, m):
+        left, right = slice(6 * (i - 1), 6 * i), slice(6 * i, 6 * (i + 1))
+        a[r, left] = row(h[i - 1], 0)
+        b[r] = p[i]
+        r += 1
+        a[r, right] = row(0.0, 0)
+        b[r] = p[i]
+        r += 1
+        for d in range(1, 5):
+            a[r, left] = row(h[i - 1], d)
+            a[r, right] = -row(0.0, d)
+            r += 1
+    coefficients = np.linalg.solve(a, b).reshape(m, 6, p.shape[1])
+
+    def evaluate(times):
+        times = np.atleast_1d(np.asarray(times, dtype=float))
+        k = np.clip(np.searchsorted(t, times, side="right") - 1, 0, m - 1)
+        u = np.clip(times, t[0], t[-1]) - t[k]
+        powers = u[:, None] ** np.arange(6)[None, :]
+        return np.einsum("nj,njd->nd", powers, coefficients[k])
+
+    return evaluate
+
+
+
+# --- planning a reach for a pattern --------------------------------------------------------------
+
+
+@dataclass
+class ReachPlan:
+    """A noise-free reach in the shoulder frame and how it was built.
+
+    Attributes
+    ----------
+    pattern : numpy.ndarray, shape (9,)
+        Requested bits.
+    times : numpy.ndarray, shape (n,)
+        Frame times from the start of the recording, s.
+    wrist : numpy.ndarray, shape (n, 3)
+        Wrist in the shoulder frame, m.
+    knot_times, knot_points : numpy.ndarray
+        Via points of the minimum-jerk path (knot_points relative to D0, m).
+    clean_trajectory : numpy.ndarray, shape (11, 3)
+        What the default §2.3 chain makes of the noise-free recording.
+    reach_start : float
+        Time the reach starts (s).
+    duration : float
+        Planned reach duration ``E − S`` (s): what the chain detects on the noise-free
+        recording, not on a noisy one (see the module docstring).
+    """
+
+    pattern: np.ndarray
+    times: np.ndarray
+    wrist: np.ndarray
+    knot_times: np.ndarray
+    knot_points: np.ndarray
+    clean_trajectory: np.ndarray
+    reach_start: float
+    duration: float
+
+
+def _frames_from_positions(times, camera_points, source="plan"):
+    import pandas as pd
+
+    frame = pd.DataFrame({"t": times - times[0], "x": camera_points[:, 0], "y": camera_points[:, 1],
+                          "z": camera_points[:, 2], "tracked": np.ones(len(times), dtype=bool)})
+    frame.attrs["source"] = source
+    return frame
+
+
+def _pipeline(frame, options):
+    return preprocessing.process_frame(frame, **options)
+
+
+def _inside_reach(wrist: np.ndarray) -> np.ndarray:
+    """Pull wrist positions (shoulder frame) beyond the arm's length back onto the reach sphere."""
+    upper, fore = _arm_lengths()
+    reach = upper + fore
+    distance = np.linalg.norm(wrist, axis=1)
+    scale = np.where(distance > reach, reach / np.maximum(distance, 1e-12), 1.0)
+    return wrist * scale[:, None]
+
+
+def _detected(times, wrist, placement, options):
+    """The default chain's reach segment of a noise-free shoulder-frame wrist path."""
+    frame = _frames_from_positions(times, placement.to_camera(wrist))
+    return recording.segment_reach(recording.drop_untracked(frame),
+                                   **{k: options[k] for k in _SEGMENT_OPTIONS if k in options})
+
+
+_SEGMENT_OPTIONS = ("speed_threshold", "speed_fraction", "min_moving_frames", "smoothing_radius")
+
+
+def _solve_monotone(detect, want_frame, low, high, increasing, rounds=20):
+    """Bisection for ``x`` in [low, high] at which the integer ``detect(x)`` equals ``want_frame``.
+
+    ``detect`` is monotone in ``x`` (non-decreasing if ``increasing``, else non-increasing) and
+    changes by one frame at a time. Returns ``(x, frame)`` of the closest try.
+    """
+    best = None
+    for _ in range(rounds):
+        x = 0.5 * (low + high)
+        frame = detect(x)
+        if best is None or abs(frame - want_frame) < abs(best[1] - want_frame):
+            best = (x, frame)
+        if frame == want_frame:
+            break
+        if (frame < want_frame) == increasing:
+            low = x
+        else:
+            high = x
+    return best
+
+
+#: Onset/offset profiles tried in order by :func:`plan_reach`: (edge_speed m/s, lead s, lag s).
+EDGE_PROFILES = ((0.12, 0.25, 0.3), (0.16, 0.25, 0.3), (0.12, 0.4, 0.4), (0.1, 0.4, 0.4),
+                 (0.16, 0.25, 0.4), (0.12, 0.25, 0.4), (0.2, 0.25, 0.3), (0.14, 0.3, 0.35),
+                 (0.14, 0.25, 0.25))
+
+
+def plan_reach(pattern, target=DEFAULT_TARGET, duration: float = 3.2, rest_before: float = 1.2,
+               rest_after: float = 1.0, bulge: float = 0.04, margin: float = 0.45,
+               placement: KinectPlacement = KinectPlacement(), pipeline_options: dict | None = None,
+               iterations: int = 12, edge_profiles=EDGE_PROFILES) -> ReachPlan:
+    """Plan a noise-free minimum-jerk reach whose §2.3 encoding is ``pattern``.
+
+    The planner knows the chain, so it plans the reach *the chain will detect*:
+    the detected start ``S`` is the frame at ``rest_before`` and the detected
+    end ``E`` the frame ``duration`` later; the nine passing instants are then
+    known in advance, ``τ_i = S + (i/10)(E − S)``.  The path is minimum jerk
+    (:func:`minimum_jerk_through`) through knots at fixed times: at rest at D0
+    at the onset ``S − lead``, a knot at ``S``, the nine passing points at
+    ``τ_i``, a knot at ``E`` and at rest at the target at ``E + lag``:
+
+    1. directions: the base path, minimum jerk from D0 to the target through one
+       via point at mid-time ``bulge`` metres off the straight line towards the
+       shoulder, gives the direction of each passing point from D0;
+    2. radii: each passing point's distance from D0 is the Fig. 5 reference
+       (i/10)|target| ± ``margin`` × |target|/10, the sign from the pattern;
+    3. onset and offset: how far the wrist has got at ``S`` (a fraction of the
+       first passing point's distance) is found by bisection so that the chain's
+       speed threshold detects the start exactly at frame ``S`` (the further it
+       has got, the earlier the detected start); how far it still has to go at
+       ``E`` likewise for the detected end;
+    4. the noise-free recording is run through the default §2.3 chain and every
+       radius corrected by what it misses against the chain's own target (the
+       filtered wrist at ``E``); steps 3–4 repeat until the chain detects
+       exactly ``[S, E]`` and every passing point lies at least ``0.8 margin``
+       on the requested side.
+
+    Constraints (recorded in :data:`ERRATA`): the wrist rests at D0 for
+    ``rest_before − lead`` s, moves for ``duration + lead + lag`` s (3.9 s with
+    the defaults: the protocol's "three or four seconds"; the speed threshold
+    does not count the slow ``lead`` and ``lag`` tails) and rests at the target
+    afterwards; samples beyond the arm's length are pulled back onto the reach
+    sphere; :func:`simulate_reach` checks the path with :func:`arm_reachable`.
+
+    Parameters
+    ----------
+    pattern : str or array_like of 9 bits
+        Requested Fig. 5 code, e.g. ``"000000111"``.
+    target : array_like, shape (3,)
+        Target wrist position in the shoulder frame, m.
+    duration : float
+        Reach duration ``E − S`` the chain detects on the *noise-free* recording, s
+        (protocol: 3–4 s). After noise the detected duration varies (2.80–3.40 s over
+        the committed recordings); see the module docstring.
+    rest_before : float
+        Time of the detected start ``S`` from the start of the recording, s.
+    rest_after : float
+        Recording time after the detected end ``E``, s.
+    bulge : float
+        Offset of the base path's via point from the straight line, m.
+    margin : float
+        Wanted |Q − Q_reference| of every passing point, as a fraction of the
+        reference spacing |target| / 10.
+    placement : KinectPlacement
+        Virtual camera (the chain runs in the camera frame).
+    pipeline_options : dict, optional
+        Options of :func:`cpnet_lab.recordings.preprocessing.process_frame` the plan is made for.
+    iterations : int
+        Rounds of steps 3–4.
+    edge_profiles : sequence of (edge_speed, lead, lag)
+        Onset/offset profiles tried in order (default :data:`EDGE_PROFILES`): the
+        wrist leaves D0 at rest and reaches ``edge_speed`` (m/s) ``lead`` s later
+        near ``S``; it leaves the body of the path at ``edge_speed`` near ``E``
+        and comes to rest at the target ``lag`` s later. The first profile whose
+        plan the chain detects on time with the required margin is used.
+
+    Returns
+    -------
+    ReachPlan
+
+    Raises
+    ------
+    InputError
+        Bad arguments, or no plan encodes to the pattern.
+    """
+    bits = encoding.string_to_pattern(pattern) if isinstance(pattern, str) else encoding._bits(pattern)
+    if not 1.0 <= duration <= 6.0:
+        raise InputError(f"reach duration {duration} s is outside 1–6 s (protocol: 3–4 s)")
+    for edge_speed, lead, lag in edge_profiles:
+        if not 0.05 <= edge_speed <= 0.5 or not 0.1 <= lead <= 0.5 or not 0.1 <= lag <= 0.5:
+            raise InputError(f"edge profile {(edge_speed, lead, lag)}: need edge_speed in 0.05–0.5 m/s "
+                             "and lead, lag in 0.1–0.5 s")
+    if rest_before < 0.5 + 0.15 + max(p[1] for p in edge_profiles) or rest_after < 0.3 + max(p[2] for p in edge_profiles):
+        raise InputError("need rest_before >= lead + 0.65 s and rest_after >= lag + 0.3 s so that D0 and "
+                         "the end of the reach can be found")
+    if not 0.0 < margin < 1.0:
+        raise InputError(f"margin {margin} must lie in (0, 1) (fraction of the reference spacing)")
+    d0 = rest_wrist()
+    goal = np.asarray(target, dtype=float) - d0
+    length = float(np.linalg.norm(goal))
+    if goal.shape != (3,) or length < 0.1:
+        raise InputError(f"target {target} is {length:.3f} m from D0; a reach needs at least 0.1 m")
+    options = dict(pipeline_options or {})
+    direction = goal / length
+    towards_shoulder = -d0 - np.dot(-d0, direction) * direction
+    norm = np.linalg.norm(towards_shoulder)
+    side = towards_shoulder / norm if norm > 1e-9 else np.array([0.0, 1.0, 0.0])
+    base = minimum_jerk_through([0.0, duration / 2, duration],
+                                [np.zeros(3), goal / 2 + bulge * side, goal])
+    start_frame = int(round(rest_before * FPS))
+    end_frame = start_frame + int(round(duration * FPS))
+    times = np.arange(end_frame + int(round(rest_after * FPS)) + 1) / FPS
+    start_t, end_t = float(times[start_frame]), float(times[end_frame])
+    fractions = np.arange(1, 10) / 10
+    want = np.where(bits == 1, 1.0, -1.0)
+    instants = start_t + fractions * (end_t - start_t)
+    natural = base(fractions * duration)
+    radial = np.linalg.norm(natural, axis=1)
+    directions = np.where(radial[:, None] > 1e-3, natural / np.maximum(radial, 1e-12)[:, None],
+                          (direction + side) / np.linalg.norm(direction + side))
+    via_r = (fractions + want * margin / 10) * length
+    best = None
+    for edge_speed, lead, lag in edge_profiles:
+        found = _plan_edges(edge_speed, lead, lag, times, instants, start_t, end_t, start_frame, end_frame,
+                            directions, via_r.copy(), goal, d0, want, fractions, margin, placement, options,
+                            iterations)
+        if found is not None and (best is None or found[0] > best[0]):
+            best = found
+        if best is not None and best[0] >= 0.8 * margin:
+            break
+    if best is None or best[0] <= 0:
+        got = "the chain never detected the planned reach" if best is None else \
+            f"best margin {best[0]:.2f} of the reference spacing"
+        raise InputError(f"no noise-free reach encodes to {encoding.pattern_to_string(bits)} with target "
+                         f"{np.round(target, 3).tolist()} ({got})")
+    score, knots_t, knots_p, wrist, clean = best
+    return ReachPlan(bits, times, wrist, knots_t, knots_p, clean, start_t, end_t - start_t)
+
+
+def _plan_edges(edge_speed, lead, lag, times, instants, start_t, end_t, start_frame, end_frame, directions,
+                via_r, goal, d0, want, fractions, margin, placement, options, iterations):
+    """Steps 3–4 of :func:`plan_reach` for one edge profile: (score, knots_t, knots_p, wrist, trajectory)."""
+    onset_shift, offset_shift = 0.1, -0.1
+
+    def path_of(onset_shift, offset_shift, via_r):
+        via = directions * np.maximum(via_r, 0.0)[:, None]
+        approach = (goal - via[-1]) / max(float(np.linalg.norm(goal - via[-1])), 1e-9)
+        v_start, v_end = edge_speed * directions[0], edge_speed * approach
+        p_start, p_end = 0.5 * lead * v_start, goal - 0.5 * lag * v_end
+        t_start, t_end = start_t + onset_shift, end_t + offset_shift
+        onset = minimum_jerk_through([t_start - lead, t_start], [np.zeros(3), p_start], end_velocity=v_start)
+        body = minimum_jerk_through(np.concatenate([[t_start], instants, [t_end]]),
+                                    np.vstack([p_start, via, p_end]), v_start, v_end)
+        offset = minimum_jerk_through([t_end, t_end + lag], [p_end, goal], start_velocity=v_end)
+        path = np.where((times <= t_start)[:, None], onset(times),
+                        np.where((times >= t_end)[:, None], offset(times), body(times)))
+        knots_t = np.array([t_start - lead, t_start, *instants, t_end, t_end + lag])
+        knots_p = np.vstack([np.zeros(3), p_start, via, p_end, goal])
+        return knots_t, knots_p, _inside_reach(d0 + path)
+
+    def start_of(shift):
+        return _detected(times, path_of(shift, offset_shift, via_r)[2], placement, options).start
+
+    def end_of(shift):
+        return _detected(times, path_of(onset_shift, shift, via_r)[2], placement, options).end
+
+    best = None
+    for _ in range(iterations):
+        onset_shift, _ = _solve_monotone(start_of, start_frame, -0.15, min(0.25, instants[0] - start_t - 0.05),
+                                         increasing=True)
+        offset_shift, _ = _solve_monotone(end_of, end_frame, max(-0.25, instants[-1] - end_t + 0.05), 0.15,
+                                          increasing=True)
+        knots_t, knots_p, wrist = path_of(onset_shift, offset_shift, via_r)
+        processed = _pipeline(_frames_from_positions(times, placement.to_camera(wrist)), options)
+        trajectory = processed.trajectory
+        reach_len = float(np.linalg.norm(trajectory[-1]))
+        reference = fractions * reach_len
+        achieved = np.linalg.norm(trajectory[1:-1], axis=1)
+        on_time = processed.segment.start == start_frame and processed.segment.end == end_frame
+        score = float(np.min(want * (achieved - reference))) / (reach_len / 10)
+        if on_time and (best is None or score > best[0]):
+            best = (score, knots_t, knots_p, wrist, trajectory)
+        if on_time and score >= 0.8 * margin:
+            break
+        desired = reference + want * margin * reach_len / 10
+        via_r = via_r + (desired - achieved)
+    return best
+
+
+def arm_reachable(wrist, use_ik: bool = True, tolerance: float = 1e-6,
+                  ik_residual: float = 1e-3) -> np.ndarray:
+    """Which wrist positions the human arm can reach.
+
+    Geometric test: the distance from the shoulder must lie in the shell from
+    the inner radius (set by the elbow-flexion limit of
+    :data:`~cpnet_lab.arm.kinematics.HUMAN_ARM`) to ``L_u + L_f``, each bound
+    widened by ``tolerance``; with ``use_ik`` also position IK
+    (:func:`cpnet_lab.arm.kinematics.solve_ik`, from q = 0, within all joint limits)
+    must converge or leave a position residual of at most ``ik_residual``.
+
+    Parameters
+    ----------
+    wrist : array_like, shape (n, 3) or (3,)
+        Wrist positions in the shoulder frame (x forward, y left, z up), metres.
+    use_ik : bool, optional
+        Also require position IK within the joint limits (default True).
+    tolerance : float, optional
+        Slack on both radii of the geometric shell, metres (default 1e-6 m = 1 µm:
+        only rounding; D0, the fully stretched arm, lies exactly on the outer radius).
+    ik_residual : float, optional
+        Largest accepted IK position error when the solver stops short, metres
+        (default 1e-3 m = 1 mm: damped least squares can stall a fraction of a
+        millimetre short near full extension; far below the Kinect's error).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,), bool
+        True where the position is reachable.
+
+    Raises
+    ------
+    InputError
+        ``wrist`` is not of shape (n, 3) or (3,), or holds NaN/inf.
+    """
+    given = np.asarray(wrist, dtype=float)
+    if given.ndim not in (1, 2) or given.shape[-1] != 3 or not np.all(np.isfinite(given)):
+        raise InputError(f"wrist must be finite positions of shape (n, 3) or (3,) in metres, got shape "
+                         f"{given.shape}")
+    wrist = given.reshape(-1, 3)
+    upper, fore = _arm_lengths()
+    elbow = kinematics.HUMAN_ARM.joints[2]
+    inner_angle = np.pi - float(elbow.upper)  # largest flexion leaves this angle between the segments
+    inner = np.sqrt(upper ** 2 + fore ** 2 - 2 * upper * fore * np.cos(inner_angle))
+    distance = np.linalg.norm(wrist, axis=1)
+    ok = (distance <= upper + fore + tolerance) & (distance >= inner - tolerance)
+    if use_ik and ok.any():
+        result = kinematics.solve_ik(kinematics.HUMAN_ARM, wrist, q0=np.zeros(kinematics.HUMAN_ARM.nq),
+                                     tol=1e-4, seed=0)
+        # near full extension (D0 itself is a singular, fully stretched pose) damped least squares
+        # can stall a fraction of a millimetre short; ik_residual (1 mm) is far below the Kinect's error
+        ok &= np.asarray(result.converged, dtype=bool) | (np.asarray(result.position_error) <= ik_residual)
+    return ok
+
+
