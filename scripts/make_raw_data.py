@@ -19,6 +19,7 @@ from pathlib import Path
 from cpnet_lab.reproduction import reconstruction as dataset
 from cpnet_lab import paths
 from cpnet_lab.recordings import simulate
+from cpnet_lab.recordings.synthetic_robustness import MIN_MARGIN, ROBUST_ACCEPTANCE, robustness_summary
 
 #: Named sets of recordings: set name → [(file stem, 9-bit pattern, seed), ...].
 RECORDING_SETS = {
@@ -64,6 +65,15 @@ How they are made (details in the `cpnet_lab.recordings.simulate` docstring and 
 | --- | --- | --- |
 {rows}
 
+Robustness to the preprocessing options (`cpnet_lab.recordings.synthetic_robustness`, measured on
+these files): the smallest |bit margin| under both filters and radius 2–5 at the default speed
+threshold (the generator requires ≥ {min_margin:.1f} mm), how many of the 24 settings (× speed threshold
+0.04 / 0.05 / 0.06 m/s) keep the code, and where each threshold detects the start of the reach:
+
+| file | smallest margin, filters × radii (mm) | settings keeping the code (of 24) | detected start at 0.04 / 0.05 / 0.06 m/s (s) |
+| --- | --- | --- | --- |
+{robustness}
+
 `{judgments}` holds the synthetic subject's 45 pairwise judgments of the `{raw_set}_*` recordings
 (`better,worse`, trajectory names) and `{scores}` each recording's score, the number of
 comparisons it wins. The subject (`cpnet_lab.reproduction.subject`) judges by a Bradley-Terry model
@@ -89,7 +99,8 @@ def write_recordings(entries, directory):
     This script is the one writer of data/raw/, so it passes ``allow_raw=True``.
     """
     for name, pattern, seed in entries:
-        simulate.write_recordings([pattern], [name], seed, directory, overwrite=True, allow_raw=True)
+        simulate.write_recordings([pattern], [name], seed, directory, overwrite=True, allow_raw=True,
+                                  **ROBUST_ACCEPTANCE)
 
 
 def write_scores(path: Path) -> None:
@@ -131,10 +142,15 @@ def build(directory: Path) -> dict:
     write_judgments(directory / dataset.RAW_JUDGMENTS_FILE)
     rows = "\n".join(f"| `{name}.json` | `{pattern}` | {seed} |" for name, pattern, seed in planned())
     durations, margins = measured(directory)
+    summaries = {name: robustness_summary(directory / f"{name}.json") for name, _, _ in planned()}
+    robustness = "\n".join(
+        f"| `{name}.json` | {r['filter_margin_mm']:.1f} | {r['kept']} | "
+        + " / ".join(f"{t:.2f}" for t in r["starts_s"]) + " |" for name, r in summaries.items())
     (directory / "README.md").write_text(README.format(rows=rows, scores=dataset.RAW_SCORES_FILE,
                                                        judgments=dataset.RAW_JUDGMENTS_FILE,
                                                        raw_set=dataset.RAW_SET, durations=durations,
-                                                       margins=margins), encoding="utf-8")
+                                                       margins=margins, robustness=robustness,
+                                                       min_margin=MIN_MARGIN * 1000), encoding="utf-8")
     files = sorted([f"{name}.json" for name, _, _ in planned()] + ["README.md", dataset.RAW_SCORES_FILE,
                                                                   dataset.RAW_JUDGMENTS_FILE])
     digests = {f: simulate.sha256(directory / f) for f in files}

@@ -97,3 +97,30 @@ def test_documented_durations_and_margins_are_those_of_the_files():
     margin_range = f"{min(margins) * 1000:.1f}–{max(margins) * 1000:.1f} mm"
     readme = (RAW / "README.md").read_text()
     assert stated in readme and margin_range in readme, (stated, margin_range)
+
+
+def test_codes_under_the_preprocessing_grid():
+    """Every recording keeps its code under both filters and radius 2-5 (default speed threshold) with
+    every passing point >= 5 mm from its reference; the +-20 % speed thresholds are reported, and the
+    erratum's numbers are those of the files."""
+    from cpnet_lab.recordings import synthetic_robustness as R
+
+    assert len(R.FULL_GRID) == 24 and {o["speed_threshold"] for o in R.FULL_GRID} == {0.04, 0.05, 0.06}
+    summaries = {}
+    for name in sorted(_manifest()):
+        if not name.endswith(".json"):
+            continue
+        report = R.grid_report(RAW / name)
+        default = report[report.speed_threshold == 0.05]
+        assert default["kept"].all() and (default["margin_mm"] >= R.MIN_MARGIN * 1000).all(), name
+        summaries[name] = R.robustness_summary(RAW / name)
+        assert summaries[name]["kept"] == int(report["kept"].sum())
+    stable = sum(r["kept"] == 24 for r in summaries.values())
+    shift = max(max(r["starts_s"]) - min(r["starts_s"]) for r in summaries.values())
+    text = R.ERRATA[0].ours
+    assert f"only {stable} of the 13 keep their code in all 24 settings" in text
+    assert f"the detected start moves by up to {shift:.2f} s" in text
+    assert f"at least {min(r['filter_margin_mm'] for r in summaries.values()):.1f} mm" in text
+    readme = (RAW / "README.md").read_text()
+    for name, r in summaries.items():
+        assert f"| `{name}` | {r['filter_margin_mm']:.1f} | {r['kept']} |" in readme

@@ -93,7 +93,7 @@ def test_errata_numbers_are_the_computed_ones(shipped):
     fit = D.SUBJECT.fit(h, judgments)
     for fragment in (f"the optimum wins {summary.optimum_wins} of its 9",
                      f"{round(summary.agreement * 45)} of the 45 judgments ({summary.agreement:.0%})",
-                     f"log-likelihood {summary.log_likelihood:.2f} is at the {summary.percentile:.0f}th",
+                     f"log-likelihood {summary.log_likelihood:.2f} is at percentile {summary.percentile:.0f} of 2,000",
                      f"wins and human-likeness {summary.kendall_tau:.2f}",
                      f"noise scale of the judgments is {fit.scale:.1f} mm"):
         assert fragment in text, fragment

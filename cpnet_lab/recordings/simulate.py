@@ -87,6 +87,7 @@ from cpnet_lab.recordings.synthetic_sensor import (  # noqa: F401  (re-exported)
 
 #: Re-exported from the generator's two helper modules (tests and notebooks use them from here).
 _REEXPORTED = (EDGE_PROFILES, _frames_from_positions, _arm_lengths)
+from cpnet_lab.recordings.synthetic_robustness import accepted
 from cpnet_lab.rng import make_rng
 
 __all__ = [
@@ -187,6 +188,7 @@ def simulate_reach(pattern, seed: int = 0, name: str = "reach", target=DEFAULT_T
                    duration: float = 3.2, noise: KinectNoise = KinectNoise(),
                    placement: KinectPlacement = KinectPlacement(), max_attempts: int = 50,
                    check_reachability: bool = True, pipeline_options: dict | None = None,
+                   accept_options: Sequence[dict] = (), min_margin: float = 0.0,
                    **plan_options) -> SimulatedRecording:
     """Simulate a Kinect recording of one reach whose §2.3 encoding is ``pattern`` — guaranteed.
 
@@ -215,6 +217,12 @@ def simulate_reach(pattern, seed: int = 0, name: str = "reach", target=DEFAULT_T
     pipeline_options : dict, optional
         Options of :func:`cpnet_lab.recordings.preprocessing.process_frame` under which the
         guarantee holds (default: the chain's defaults).
+    accept_options : sequence of dict, optional
+        Further option sets (e.g. :data:`cpnet_lab.recordings.synthetic_robustness.FILTER_GRID`)
+        under which a noise draw must also encode to the pattern.
+    min_margin : float, optional
+        Smallest |bit margin| (m) a draw must have under ``pipeline_options`` and every
+        ``accept_options`` set (default 0: the encoding alone).
     **plan_options
         Passed to :func:`plan_reach` (``rest_before``, ``bulge``, ``margin`` ...).
 
@@ -229,6 +237,10 @@ def simulate_reach(pattern, seed: int = 0, name: str = "reach", target=DEFAULT_T
     """
     bits = encoding.string_to_pattern(pattern) if isinstance(pattern, str) else encoding._bits(pattern)
     code = encoding.pattern_to_string(bits)
+    if isinstance(min_margin, bool) or not isinstance(min_margin, (int, float)) or not 0 <= min_margin < 0.05:
+        raise InputError(f"min_margin must be a number of metres in [0, 0.05), got {min_margin!r}")
+    if isinstance(accept_options, (str, dict)) or not all(isinstance(o, dict) for o in accept_options):
+        raise InputError(f"accept_options must be a sequence of option dicts, got {accept_options!r}")
     rng = make_rng(seed)
     plan = plan_reach(bits, target=target, duration=duration, placement=placement,
                       pipeline_options=pipeline_options, **plan_options)
@@ -249,9 +261,14 @@ def simulate_reach(pattern, seed: int = 0, name: str = "reach", target=DEFAULT_T
             processed = preprocessing.process_frame(frame, **options)
         except RecordingError:
             continue
-        if encoding.pattern_to_string(encoding.encode(processed.trajectory)) == code:
-            return SimulatedRecording(name, code, seed, attempt, document, plan, processed.trajectory,
-                                      placement)
+        if encoding.pattern_to_string(encoding.encode(processed.trajectory)) != code:
+            continue
+        if min_margin > 0 and float(np.abs(encoding.encoding_margins(processed.trajectory)).min()) < min_margin:
+            continue
+        if not accepted(frame, code, accept_options, min_margin):
+            continue
+        return SimulatedRecording(name, code, seed, attempt, document, plan, processed.trajectory,
+                                  placement)
     raise InputError(f"pattern {code}: no recording in {max_attempts} noise draws (seed {seed}) encodes "
                      "back to the pattern; lower the noise or raise margin")
 

@@ -47,8 +47,8 @@ SUBJECT = Subject(15.0)
 #: Seed of search_dataset() that returns this set (with its default lengths, about 30 s).
 SEARCH_SEED = 0
 #: The ten codes, in order of wins (ties by human-likeness).
-OUTCOMES = ("000001111", "000010101", "000010010", "000000111", "111100011", "000001101",
-            "000001110", "111111111", "111110000", "111100000")
+OUTCOMES = ("000001111", "000010101", "000010010", "000000111", "111100011", "000001110",
+            "000001101", "111111111", "111110000", "111100000")
 #: Names: T1, T2, T3 are Fig. 4's; the others T4..T10 in the order above.
 NAMES = ("T4", "T5", "T6", "T1", "T7", "T8", "T9", "T3", "T2", "T10")
 #: Recording seed of each reach in data/raw (3000 + the code read as a binary number).
@@ -56,12 +56,12 @@ SEEDS = tuple(3000 + int(code, 2) for code in OUTCOMES)
 #: The subject's 45 judgments (better, worse).
 JUDGMENTS = (
     ("T4", "T1"), ("T1", "T3"), ("T1", "T2"), ("T1", "T10"), ("T6", "T1"), ("T5", "T1"), ("T1", "T7"),
-    ("T1", "T9"), ("T1", "T8"), ("T4", "T3"), ("T4", "T2"), ("T4", "T10"), ("T6", "T4"), ("T4", "T5"),
-    ("T7", "T4"), ("T4", "T9"), ("T4", "T8"), ("T3", "T2"), ("T3", "T10"), ("T6", "T3"), ("T5", "T3"),
-    ("T7", "T3"), ("T9", "T3"), ("T8", "T3"), ("T2", "T10"), ("T6", "T2"), ("T5", "T2"), ("T7", "T2"),
-    ("T9", "T2"), ("T8", "T2"), ("T6", "T10"), ("T5", "T10"), ("T7", "T10"), ("T9", "T10"),
-    ("T8", "T10"), ("T6", "T5"), ("T6", "T7"), ("T9", "T6"), ("T8", "T6"), ("T5", "T7"), ("T5", "T9"),
-    ("T5", "T8"), ("T7", "T9"), ("T7", "T8"), ("T8", "T9"),
+    ("T1", "T8"), ("T1", "T9"), ("T4", "T3"), ("T4", "T2"), ("T4", "T10"), ("T6", "T4"), ("T4", "T5"),
+    ("T7", "T4"), ("T4", "T8"), ("T4", "T9"), ("T3", "T2"), ("T3", "T10"), ("T6", "T3"), ("T5", "T3"),
+    ("T7", "T3"), ("T8", "T3"), ("T9", "T3"), ("T2", "T10"), ("T6", "T2"), ("T5", "T2"), ("T7", "T2"),
+    ("T8", "T2"), ("T9", "T2"), ("T6", "T10"), ("T5", "T10"), ("T7", "T10"), ("T8", "T10"),
+    ("T9", "T10"), ("T6", "T5"), ("T6", "T7"), ("T8", "T6"), ("T9", "T6"), ("T5", "T7"), ("T5", "T8"),
+    ("T5", "T9"), ("T7", "T8"), ("T7", "T9"), ("T8", "T9"),
 )
 #: Recommended thresholds: the recommended point of the reproduction window (tests check it).
 ALPHA1 = 0.27

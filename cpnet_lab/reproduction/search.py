@@ -126,11 +126,15 @@ def planned_likeness(code: str, margin: float = 0.45, length: float | None = Non
 
 
 def recorded_likeness(codes, seeds) -> np.ndarray:
-    """Human-likeness (mm) of in-memory recordings of ``codes`` (seed per code), through the §2.3 chain."""
+    """Human-likeness (mm) of in-memory recordings of ``codes`` (seed per code), through the §2.3 chain.
+
+    The recordings are made as ``scripts/make_raw_data.py`` makes them (same seeds and acceptance), so
+    the scores are those of the committed files."""
     from cpnet_lab.recordings import simulate
+    from cpnet_lab.recordings.synthetic_robustness import ROBUST_ACCEPTANCE
     from cpnet_lab.reproduction.subject import human_likeness
 
-    return np.array([human_likeness(simulate.simulate_reach(c, seed=int(s)).trajectory)
+    return np.array([human_likeness(simulate.simulate_reach(c, seed=int(s), **ROBUST_ACCEPTANCE).trajectory)
                      for c, s in zip(codes, seeds)])
 
 

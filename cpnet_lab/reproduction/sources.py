@@ -346,6 +346,7 @@ def recorded_trajectories(source: str = "auto", directory=None, seed: int = SIMU
     from cpnet_lab.recordings import preprocessing
     from cpnet_lab.recordings import readers as recording
     from cpnet_lab.recordings import simulate
+    from cpnet_lab.recordings.synthetic_robustness import ROBUST_ACCEPTANCE
     from cpnet_lab.reproduction import reconstruction
 
     source, directory = _resolve(source, directory, "simulated", RECORDED_SOURCES, PlanningError)
@@ -369,7 +370,7 @@ def recorded_trajectories(source: str = "auto", directory=None, seed: int = SIMU
                 "each filtered and resampled by the §2.3 chain.")
     else:
         for k, (file, name, pattern, score) in enumerate(reconstruction.raw_recordings()):
-            simulated = simulate.simulate_reach(pattern, seed=int(seed) + k, name=name)
+            simulated = simulate.simulate_reach(pattern, seed=int(seed) + k, name=name, **ROBUST_ACCEPTANCE)
             frame = recording.read_azure_document(simulated.document, source=f"{file} (simulated)")
             reaches.append(preprocessing.process_frame(frame))
             names.append(name)
