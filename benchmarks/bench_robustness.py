@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
+
 from common import append_results
 from cpnet_lab.validation import robustness
 
@@ -25,6 +27,8 @@ def main() -> None:
             ["Alg. 3 on Fig. 6's parents gives Table 2 + optimum", f"{study.table2_share:.3f}"],
             ["Alg. 2 gives Fig. 6: largest share at one (α1, α2)", f"{study.structure_frequency.max():.3f}"],
             ["exact reproduction for some (α1, α2)", f"{study.any_window:.3f}"],
+            ["fewest Fig. 6 edge mismatches over (α1, α2): median / min / max",
+             f"{np.median(study.edge_mismatches):g} / {study.edge_mismatches.min()} / {study.edge_mismatches.max()}"],
             ["exact reproduction: largest share at one (α1, α2)", f"{study.frequency.max():.3f}"]]
     for tolerance, row in study.consistency.iterrows():
         rows.append([f"consistency learner (tolerance {tolerance:g}): Fig. 6 / Table 2 / optimum",

@@ -206,10 +206,14 @@ class Window:
         included when the cell reaches 1); contiguous cells merged along alpha2.
     cells : int
         Cells of the breakpoint grid the learner was run on.
+    fewest_edge_mismatches : int or None
+        Over all cells, the fewest edges in which Alg. 2's structure differs from Fig. 6
+        (0 when some cell gives Fig. 6's structure).
     """
 
     rectangles: list
     cells: int
+    fewest_edge_mismatches: int | None = None
 
     def __iter__(self):
         return iter([tuple(float(v) for v in r) for r in self.rectangles])
@@ -328,7 +332,7 @@ def reproduction_distance(source, options: LearningOptions | None = None, orders
     opts = _options_of(options, overrides)
     rectangles, cells, fewest = _scan(counts, opts)
     other = _alpha_free_problems(db, opts, orders)
-    window = Window(rectangles if other == 0 else [], cells)
+    window = Window(rectangles if other == 0 else [], cells, fewest)
     return Distance(fewest + other, window)
 
 
@@ -347,8 +351,8 @@ def structure_window(source, options: LearningOptions | None = None, **overrides
     """
     db = as_database(source)
     counts = source if isinstance(source, EvidenceCounts) else EvidenceCounts(db)
-    rectangles, cells, _ = _scan(counts, _options_of(options, overrides))
-    return Window(rectangles, cells)
+    rectangles, cells, fewest = _scan(counts, _options_of(options, overrides))
+    return Window(rectangles, cells, fewest)
 
 
 def table2_holds(source, options: LearningOptions | None = None, **overrides) -> bool:

@@ -47,9 +47,11 @@ from cpnet_lab.reproduction.published import PAPER_OPTIMUM, REQUIRED_ORDERS, TAB
 from cpnet_lab.reproduction.subject import Subject, minimum_jerk_progress
 from cpnet_lab.rng import make_rng
 
-__all__ = ["TARGETS", "anneal", "planned_likeness", "recorded_likeness", "judgment_database",
+__all__ = ["MAX_STEPS", "TARGETS", "anneal", "planned_likeness", "recorded_likeness", "judgment_database",
            "target_deficits", "SearchState", "SearchResult", "search_dataset"]
 
+#: Most annealing steps one phase may take (about 0.03 s each).
+MAX_STEPS = 100_000
 #: The targets of the shipped set: optimum wins (of 9), agreement share, log-likelihood percentile.
 TARGETS = {"optimum_wins": 7, "agreement": 0.7, "percentile": 5.0}
 
@@ -344,6 +346,11 @@ def search_dataset(seed: int = 0, iterations: int = 600, refine_iterations: int 
             raise InputError(f"{name} must be an integer >= 0, got {value!r}")
     if iterations < 1:
         raise InputError(f"iterations must be positive, got {iterations}")
+    for name, value in (("iterations", iterations), ("refine_iterations", refine_iterations),
+                        ("recording_iterations", recording_iterations)):
+        if value > MAX_STEPS:
+            raise InputError(f"{name}={value} exceeds the budget of {MAX_STEPS} steps per phase (about "
+                             f"{MAX_STEPS * 0.03 / 60:.0f} min); split the run or raise MAX_STEPS")
     if subject is None:
         from cpnet_lab.reproduction.reconstruction import SUBJECT as subject
     rng = make_rng(seed)

@@ -32,8 +32,10 @@ from cpnet_lab.errors import InputError
 from cpnet_lab.learning import EvidenceCounts, PreferenceDatabase
 from cpnet_lab.rng import make_rng
 
-__all__ = ["RobustnessStudy", "robustness_study", "plot_robustness", "TOLERANCES"]
+__all__ = ["MAX_SUBJECTS", "RobustnessStudy", "robustness_study", "plot_robustness", "TOLERANCES"]
 
+#: Budget of one study, subjects.
+MAX_SUBJECTS = 20_000
 #: Tolerances of the consistency learner in the study.
 TOLERANCES = (0.0, 0.1, 0.2, 0.3)
 
@@ -56,6 +58,8 @@ class RobustnessStudy:
         Share of subjects on whose judgments Alg. 2 gives Fig. 6's structure there.
     table2_share : float
         Share of subjects for which Alg. 3 on Fig. 6's parents gives Table 2 and the optimum.
+    edge_mismatches : numpy.ndarray of int, shape (n_subjects,)
+        Per subject, the fewest edges by which Alg. 2's structure misses Fig. 6 at any (alpha1, alpha2).
     window_areas : numpy.ndarray, shape (n_subjects,)
     orders_share : float
         Share of subjects whose judgments respect Table 1 and Fig. 4.
@@ -73,6 +77,7 @@ class RobustnessStudy:
     any_window: float
     structure_frequency: np.ndarray
     table2_share: float
+    edge_mismatches: np.ndarray
     window_areas: np.ndarray
     orders_share: float
     consistency: object
@@ -133,8 +138,10 @@ def robustness_study(n_subjects: int = 1000, seed: int = 0, grid_step: float = 0
                                         recorded_trajectories, reproduction_window)
     from cpnet_lab.reproduction.feasibility import structure_window, table2_holds
 
-    if isinstance(n_subjects, bool) or not isinstance(n_subjects, (int, np.integer)) or n_subjects < 1:
-        raise InputError(f"n_subjects must be a positive integer, got {n_subjects!r}")
+    if isinstance(n_subjects, bool) or not isinstance(n_subjects, (int, np.integer)) or \
+            not 1 <= n_subjects <= MAX_SUBJECTS:
+        raise InputError(f"n_subjects must be an integer in [1, {MAX_SUBJECTS}] (about 0.1 s each), "
+                         f"got {n_subjects!r}")
     if isinstance(grid_step, bool) or not isinstance(grid_step, (int, float)) or not 0.001 <= grid_step <= 0.5:
         raise InputError(f"grid_step must be a number in [0.001, 0.5], got {grid_step!r}")
     recorded = recorded_trajectories(source)
@@ -147,6 +154,7 @@ def robustness_study(n_subjects: int = 1000, seed: int = 0, grid_step: float = 0
     structure_counts = np.zeros((len(grid), len(grid)))
     table2_ok = 0
     areas = np.zeros(n_subjects)
+    mismatches = np.zeros(n_subjects, dtype=int)
     orders_ok = 0
     hits = np.zeros((len(tolerances), 3))
     for s in range(n_subjects):
@@ -158,7 +166,9 @@ def robustness_study(n_subjects: int = 1000, seed: int = 0, grid_step: float = 0
         window = reproduction_window(evidence, orders=False)
         areas[s] = window.area
         _add(counts, grid, window)
-        _add(structure_counts, grid, structure_window(evidence))
+        structure = structure_window(evidence)
+        mismatches[s] = structure.fewest_edge_mismatches
+        _add(structure_counts, grid, structure)
         table2_ok += table2_holds(db)
         for k, tolerance in enumerate(tolerances):
             hits[k] += _consistency_hits(db, tolerance)
@@ -166,7 +176,7 @@ def robustness_study(n_subjects: int = 1000, seed: int = 0, grid_step: float = 0
                                index=pd.Index(list(tolerances), name="tolerance"))
     consistency["all three"] = consistency[["Fig. 6", "Table 2"]].min(axis=1)
     return RobustnessStudy(n_subjects, grid, grid, counts / n_subjects, float(np.mean(areas > 0)),
-                           structure_counts / n_subjects, table2_ok / n_subjects, areas,
+                           structure_counts / n_subjects, table2_ok / n_subjects, mismatches, areas,
                            orders_ok / n_subjects, consistency, (ALPHA1, ALPHA2))
 
 
