@@ -101,7 +101,6 @@ __all__ = [
     "minimum_jerk_through",
     "plan_reach",
     "arm_reachable",
-    "rest_wrist",
     "simulate_reach",
     "write_recordings",
     "sha256",
