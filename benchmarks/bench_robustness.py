@@ -30,6 +30,10 @@ def main() -> None:
             ["fewest Fig. 6 edge mismatches over (α1, α2): median / min / max",
              f"{np.median(study.edge_mismatches):g} / {study.edge_mismatches.min()} / {study.edge_mismatches.max()}"],
             ["exact reproduction: largest share at one (α1, α2)", f"{study.frequency.max():.3f}"]]
+    a = int(np.argmin(np.abs(study.alpha1 - study.shipped[0])))
+    b = int(np.argmin(np.abs(study.alpha2 - study.shipped[1])))
+    rows.append([f"mean Fig. 6 edge mismatches at the shipped (α1, α2) = {study.shipped}",
+                 f"{study.mean_mismatches[a, b]:.2f}"])
     for tolerance, row in study.consistency.iterrows():
         rows.append([f"consistency learner (tolerance {tolerance:g}): Fig. 6 / Table 2 / optimum",
                      f"{row['Fig. 6']:.3f} / {row['Table 2']:.3f} / {row['optimum']:.3f}"])

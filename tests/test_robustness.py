@@ -24,13 +24,15 @@ def test_frequencies_match_the_learner_on_the_same_subjects(small):
     i, j = np.triu_indices(10, 1)
     for a, alpha1 in enumerate(small.alpha1[:6]):
         for b, alpha2 in enumerate(small.alpha2[5:9], start=5):
-            hits = 0
+            hits, missed = 0, 0
             for s in range(6):
                 db = PreferenceDatabase([codes[x] for x in np.where(first[s], i, j)],
                                         [codes[x] for x in np.where(first[s], j, i)])
                 c = check_learned(learn(db, alpha1, alpha2), db)
                 hits += c.structure_ok and c.table2_ok and c.optimum_ok
+                missed += len(c.missing_edges) + len(c.extra_edges)
             assert small.frequency[a, b] == pytest.approx(hits / 6)
+            assert small.mean_mismatches[a, b] == pytest.approx(missed / 6)
     assert (small.frequency <= small.structure_frequency + 1e-12).all()
     assert 0 <= small.table2_share <= 1 and 0 <= small.orders_share <= 1
     assert list(small.consistency.columns) == ["Fig. 6", "Table 2", "optimum", "all three"]
@@ -38,7 +40,7 @@ def test_frequencies_match_the_learner_on_the_same_subjects(small):
 
 def test_plot_and_table(small):
     fig = robustness.plot_robustness(small)
-    assert len(fig.axes) == 3 and "max share" in fig.axes[0].get_title()
+    assert len(fig.axes) == 4 and "misses Fig. 6" in fig.axes[0].get_title()
     assert small.table().shape == (3, 5)
 
 

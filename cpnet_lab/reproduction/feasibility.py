@@ -209,11 +209,15 @@ class Window:
     fewest_edge_mismatches : int or None
         Over all cells, the fewest edges in which Alg. 2's structure differs from Fig. 6
         (0 when some cell gives Fig. 6's structure).
+    cell_mismatches : list of (alpha1_low, alpha1_high, alpha2_low, alpha2_high, int)
+        Per cell, the edges in which Alg. 2's structure differs from Fig. 6
+        (:func:`structure_window` only).
     """
 
     rectangles: list
     cells: int
     fewest_edge_mismatches: int | None = None
+    cell_mismatches: list | None = None
 
     def __iter__(self):
         return iter([tuple(float(v) for v in r) for r in self.rectangles])
@@ -262,8 +266,9 @@ def _options_of(options, overrides) -> LearningOptions:
     return opts
 
 
-def _scan(counts: EvidenceCounts, opts: LearningOptions):
-    """(rectangles, cells, fewest edge mismatches with Fig. 6 over all cells)."""
+def _scan(counts: EvidenceCounts, opts: LearningOptions, mismatches: list | None = None):
+    """(rectangles, cells, fewest edge mismatches with Fig. 6 over all cells); appends
+    ``(lo1, hi1, lo2, hi2, mismatch)`` per cell to ``mismatches`` when given."""
     a1_cuts, a2_cuts = breakpoints(counts)
     want = _edges(FIG6_PARENTS)
     rectangles, cells, fewest = [], 0, len(want) + counts.db.n_attributes ** 2
@@ -276,6 +281,8 @@ def _scan(counts: EvidenceCounts, opts: LearningOptions):
             structure = learn_structure(counts, float((lo1 + hi1) / 2), float((lo2 + hi2) / 2), opts)
             mismatch = len(_edges(structure.parents) ^ want)
             fewest = min(fewest, mismatch)
+            if mismatches is not None:
+                mismatches.append((lo1, hi1, lo2, hi2, mismatch))
             if mismatch == 0:
                 run = (lo2, hi2) if run is None else (run[0], hi2)
             elif run is not None:
@@ -351,8 +358,9 @@ def structure_window(source, options: LearningOptions | None = None, **overrides
     """
     db = as_database(source)
     counts = source if isinstance(source, EvidenceCounts) else EvidenceCounts(db)
-    rectangles, cells, fewest = _scan(counts, _options_of(options, overrides))
-    return Window(rectangles, cells, fewest)
+    mismatches: list = []
+    rectangles, cells, fewest = _scan(counts, _options_of(options, overrides), mismatches)
+    return Window(rectangles, cells, fewest, mismatches)
 
 
 def table2_holds(source, options: LearningOptions | None = None, **overrides) -> bool:

@@ -58,6 +58,8 @@ class RobustnessStudy:
         Share of subjects on whose judgments Alg. 2 gives Fig. 6's structure there.
     table2_share : float
         Share of subjects for which Alg. 3 on Fig. 6's parents gives Table 2 and the optimum.
+    mean_mismatches : numpy.ndarray, shape (len(alpha1), len(alpha2))
+        Mean over subjects of the edges in which Alg. 2's structure differs from Fig. 6 there.
     edge_mismatches : numpy.ndarray of int, shape (n_subjects,)
         Per subject, the fewest edges by which Alg. 2's structure misses Fig. 6 at any (alpha1, alpha2).
     window_areas : numpy.ndarray, shape (n_subjects,)
@@ -77,6 +79,7 @@ class RobustnessStudy:
     any_window: float
     structure_frequency: np.ndarray
     table2_share: float
+    mean_mismatches: np.ndarray
     edge_mismatches: np.ndarray
     window_areas: np.ndarray
     orders_share: float
@@ -152,6 +155,7 @@ def robustness_study(n_subjects: int = 1000, seed: int = 0, grid_step: float = 0
     grid = np.round(np.arange(0.0, 1.0 + grid_step / 2, grid_step), 6)
     counts = np.zeros((len(grid), len(grid)))
     structure_counts = np.zeros((len(grid), len(grid)))
+    mismatch_sum = np.zeros((len(grid), len(grid)))
     table2_ok = 0
     areas = np.zeros(n_subjects)
     mismatches = np.zeros(n_subjects, dtype=int)
@@ -168,6 +172,8 @@ def robustness_study(n_subjects: int = 1000, seed: int = 0, grid_step: float = 0
         _add(counts, grid, window)
         structure = structure_window(evidence)
         mismatches[s] = structure.fewest_edge_mismatches
+        for a1_low, a1_high, a2_low, a2_high, value in structure.cell_mismatches:
+            mismatch_sum[np.ix_(_within(grid, a1_low, a1_high), _within(grid, a2_low, a2_high))] += value
         _add(structure_counts, grid, structure)
         table2_ok += table2_holds(db)
         for k, tolerance in enumerate(tolerances):
@@ -176,13 +182,19 @@ def robustness_study(n_subjects: int = 1000, seed: int = 0, grid_step: float = 0
                                index=pd.Index(list(tolerances), name="tolerance"))
     consistency["all three"] = consistency[["Fig. 6", "Table 2"]].min(axis=1)
     return RobustnessStudy(n_subjects, grid, grid, counts / n_subjects, float(np.mean(areas > 0)),
-                           structure_counts / n_subjects, table2_ok / n_subjects, mismatches, areas,
+                           structure_counts / n_subjects, table2_ok / n_subjects, mismatch_sum / n_subjects,
+                           mismatches, areas,
                            orders_ok / n_subjects, consistency, (ALPHA1, ALPHA2))
 
 
+def _within(grid: np.ndarray, low, high) -> np.ndarray:
+    """Grid points in the cell [low, high), the top cell closed at 1."""
+    return (grid >= float(low)) & ((grid < float(high)) | ((float(high) == 1.0) & (grid == 1.0)))
+
+
 def _add(counts: np.ndarray, grid: np.ndarray, window) -> None:
-    for a1_low, a1_high, a2_low, a2_high in window:
-        counts[np.ix_((grid >= a1_low) & (grid < a1_high), (grid >= a2_low) & (grid < a2_high))] += 1
+    for a1_low, a1_high, a2_low, a2_high in window.rectangles:
+        counts[np.ix_(_within(grid, a1_low, a1_high), _within(grid, a2_low, a2_high))] += 1
 
 
 def plot_robustness(study: RobustnessStudy):
@@ -199,16 +211,18 @@ def plot_robustness(study: RobustnessStudy):
     step2 = study.alpha2[1] - study.alpha2[0] if len(study.alpha2) > 1 else 1.0
     extent = (study.alpha1[0] - step1 / 2, study.alpha1[-1] + step1 / 2,
               study.alpha2[0] - step2 / 2, study.alpha2[-1] + step2 / 2)
-    panels = ((study.structure_frequency, "Alg. 2 gives Fig. 6's structure"),
-              (study.frequency, "Alg. 2 + Alg. 3 give Fig. 6, Table 2 and 000001111"))
-    for ax, (values, title) in zip(axes, panels):
-        image = ax.imshow(values.T, origin="lower", aspect="auto", cmap="viridis", vmin=0, vmax=1,
+    panels = ((study.mean_mismatches, "mean edges by which Alg. 2 misses Fig. 6",
+               f"edges (mean of {study.n_subjects} subjects)", "magma_r", None),
+              (study.frequency, "share with Fig. 6, Table 2 and 000001111 exactly\n"
+               f"(max {study.frequency.max():.3f})", "share of subjects", "viridis", 1.0))
+    for ax, (values, title, label, cmap, top) in zip(axes, panels):
+        image = ax.imshow(values.T, origin="lower", aspect="auto", cmap=cmap, vmin=0, vmax=top,
                           extent=extent)
         ax.plot(*study.shipped, marker="*", color="red", markersize=12, linestyle="none",
                 label="shipped data set's (α1, α2)")
         ax.set_xlabel("α1")
-        ax.set_title(f"{title}\n(max share {values.max():.3f})", fontsize=10)
+        ax.set_title(title, fontsize=10)
+        fig.colorbar(image, ax=ax, label=label)
     axes[0].set_ylabel("α2")
     axes[0].legend(loc="lower right", fontsize=8)
-    fig.colorbar(image, ax=axes, label=f"share of {study.n_subjects} simulated subjects")
     return fig
