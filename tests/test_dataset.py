@@ -162,3 +162,13 @@ def test_raw_recordings_listing():
     assert {r[1]: r[2] for r in rows}["T1"] == D.FIG4["T1"]
     with pytest.raises(InputError, match="kind must be one of"):
         D.stored("scores")
+
+
+def test_pipeline_erratum_states_the_computed_window_and_thresholds():
+    from cpnet_lab.reproduction import pipeline
+
+    window = D.reproduction_window(D.database())
+    (a1_low, a1_high, a2_low, a2_high), = window.rectangles
+    text = pipeline.ERRATA[0].ours
+    assert f"ALPHA1 = {D.ALPHA1}, ALPHA2 = {D.ALPHA2}" in text
+    assert f"α1 in [{a1_low}, {a1_high}), α2 in [{a2_low}, {a2_high})" in text
