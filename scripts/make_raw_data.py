@@ -55,7 +55,9 @@ How they are made (details in the `cpnet_lab.recordings.simulate` docstring and 
   X right / Y down / Z forward, `joint_names`); joint orientations are not simulated and omitted;
   each file also carries a `synthetic` block with its generator, pattern and seed;
 - guarantee: each file, read with `cpnet_lab.recordings.preprocessing.load_trajectory` and its defaults,
-  encodes (Fig. 5) to its pattern (noise is redrawn until it does). That is all that is guaranteed
+  encodes (Fig. 5) to its pattern, and so it does under the mean and the median filter with radius
+  2–5, every passing point at least {min_margin:.1f} mm from its reference (noise is redrawn until it
+  does; `cpnet_lab.recordings.synthetic_robustness.ROBUST_ACCEPTANCE`). That is all that is guaranteed
   after noise. The noise-free plan is detected exactly 3.2 s long with every passing point aimed at
   ≥ 1.75 cm from its reference; in these files noise moves both (measured by this script on the
   files it wrote): the detected reach lasts {durations} and the smallest distance of a passing

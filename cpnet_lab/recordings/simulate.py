@@ -48,7 +48,9 @@ What is guaranteed, and what is only measured:
   reach (over all 512 patterns the smallest |bit margin| is 15.9–21.7 mm);
 * **after noise** (the written recording, :attr:`SimulatedRecording.trajectory`):
   only the encoding is guaranteed — noise is redrawn until the default chain
-  encodes the pattern.  The detected duration and the margins move with the
+  encodes the pattern (and, with ``accept_options`` and ``min_margin``, until
+  every listed chain setting does with that margin, as ``scripts/make_raw_data.py``
+  asks through :data:`cpnet_lab.recordings.synthetic_robustness.ROBUST_ACCEPTANCE`).  The detected duration and the margins move with the
   noise and are measured, not guaranteed: ``data/raw/README.md`` states the
   detected durations and smallest |bit margins| of the committed recordings
   (measured by ``scripts/make_raw_data.py`` when it writes them); over all 512 patterns at seed 1 the duration is 2.90–3.40 s (median
