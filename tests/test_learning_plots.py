@@ -198,8 +198,9 @@ def test_sweep_reaches_the_optimum(learned):
         assert all(order.index(p) < order.index(child) for p in parents)
 
 
-def test_sweep_with_undetermined_values(db):
-    learned = learning.learn(db, dataset.ALPHA1, 0.8)       # P7 -> P6 missing: a flagged row
+def test_sweep_with_undetermined_values():
+    ranking = dataset.database("ranking")                    # the ranking-based reconstruction
+    learned = learning.learn(ranking, dataset.ALPHA1, 0.8)   # P7 -> P6 missing: a flagged row
     steps = LP.sweep_steps(learned)
     assert steps["outcome so far"].iloc[-1] == learned.optimum_string
     assert "?" in learned.optimum_string

@@ -295,7 +295,10 @@ def test_simulated_set_follows_the_data_set(simulated_set):
     assert rec.names == tuple(dataset.NAMES)
     assert rec.patterns == tuple(dataset.OUTCOMES) and rec.patterns_match
     np.testing.assert_array_equal(rec.scores, np.array(dataset.SCORES, dtype=float))
-    assert sorted(rec.ranks.tolist()) == list(range(1, len(dataset.NAMES) + 1))
+    assert rec.ranks.min() == 1                                       # wins may tie: ranks follow scores
+    order = np.argsort(-rec.scores, kind="stable")
+    assert np.all(np.diff(rec.ranks[order]) >= 0)
+    assert np.all((np.diff(rec.scores[order]) == 0) == (np.diff(rec.ranks[order]) == 0))
     assert "generated in memory" in rec.note and str(SIMULATED_SEED) in rec.note
     assert np.all((rec.durations > 2.0) & (rec.durations < 4.5))     # "three or four seconds" of reach
     assert rec.frame().loc[dataset.NAMES[0], "rank"] == 1
