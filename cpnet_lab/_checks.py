@@ -14,7 +14,7 @@ import numpy as np
 
 from cpnet_lab.errors import InputError
 
-__all__ = ["as_float_array", "as_float"]
+__all__ = ["as_float_array", "as_float", "as_finite", "as_count"]
 
 
 def _shape_text(shape) -> str:
@@ -92,3 +92,85 @@ def as_float(value, name: str, error=InputError) -> float:
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
         raise error(f"{name} must be a real number, got {value!r} ({type(value).__name__})")
     return float(value)
+
+
+def as_finite(value, name: str, error=InputError, minimum=None, maximum=None,
+              open_minimum: bool = False, open_maximum: bool = False) -> float:
+    """A finite real-number argument, optionally inside bounds; strings and bools are refused.
+
+    Parameters
+    ----------
+    value : int or float
+        What the user passed.
+    name : str
+        Argument name used in the message.
+    error : type, optional
+        Exception class raised, a subclass of :class:`InputError`.
+    minimum, maximum : float, optional
+        Bounds, inclusive unless ``open_minimum`` / ``open_maximum``.
+    open_minimum, open_maximum : bool, optional
+        Make the bound exclusive.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    InputError (or ``error``)
+        Not a real number, NaN or inf, or outside the bounds; the message names ``name`` and the value.
+
+    Examples
+    --------
+    >>> as_finite(0.05, "speed_threshold", minimum=0)
+    0.05
+    >>> as_finite("0.05", "speed_threshold")
+    Traceback (most recent call last):
+    ...
+    cpnet_lab.errors.InputError: speed_threshold must be a real number, got '0.05' (str)
+    """
+    number = as_float(value, name, error)
+    if not np.isfinite(number):
+        raise error(f"{name} must be a finite real number, got {value!r}")
+    below = minimum is not None and (number <= minimum if open_minimum else number < minimum)
+    above = maximum is not None and (number >= maximum if open_maximum else number > maximum)
+    if below or above:
+        low = "" if minimum is None else ("(" if open_minimum else "[") + f"{minimum}"
+        high = "" if maximum is None else f"{maximum}" + (")" if open_maximum else "]")
+        wanted = (f"in {low}, {high}" if minimum is not None and maximum is not None
+                  else f"{'>' if open_minimum else '>='} {minimum}" if minimum is not None
+                  else f"{'<' if open_maximum else '<='} {maximum}")
+        raise error(f"{name} must be {wanted}, got {value!r}")
+    return number
+
+
+def as_count(value, name: str, minimum: int = 0, error=InputError) -> int:
+    """An integer argument ``>= minimum`` (Python or NumPy int; bools, floats and strings are refused).
+
+    Parameters
+    ----------
+    value : int
+        What the user passed.
+    name : str
+        Argument name used in the message.
+    minimum : int, optional
+        Smallest accepted value.
+    error : type, optional
+        Exception class raised, a subclass of :class:`InputError`.
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> as_count(3, "radius")
+    3
+    >>> as_count(True, "radius")
+    Traceback (most recent call last):
+    ...
+    cpnet_lab.errors.InputError: radius must be an integer >= 0, got True (bool)
+    """
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral) or value < minimum:
+        raise error(f"{name} must be an integer >= {minimum}, got {value!r} ({type(value).__name__})")
+    return int(value)

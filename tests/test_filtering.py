@@ -20,6 +20,35 @@ def test_mean_filter_matches_eq6_by_hand():
     assert others == pytest.approx([3.0, 3.0, 1.5, 7.5, 0.0])
 
 
+def _eq6_literal(x, radius, statistic):
+    """The literal eq. (6) loop: each frame's statistic over the 2r+1 frames present around it."""
+    x = np.asarray(x, dtype=float)
+    return np.array([statistic(x[max(0, k - radius):k + radius + 1], axis=0) for k in range(len(x))])
+
+
+@settings(max_examples=60, deadline=None)
+@given(arrays(float, st.tuples(st.integers(1, 30), st.integers(1, 3)), elements=st.floats(-3, 3)),
+       st.integers(0, 12))
+def test_scipy_filters_equal_the_literal_eq6_loop(x, radius):
+    assert filtering.mean_filter(x, radius) == pytest.approx(_eq6_literal(x, radius, np.mean), abs=1e-12)
+    assert filtering.median_filter(x, radius) == pytest.approx(_eq6_literal(x, radius, np.median), abs=1e-12)
+
+
+def test_why_the_end_frames_are_not_left_to_scipy():
+    """No scipy boundary mode shrinks the window as eq. (6)'s num(f) does; the ends differ."""
+    from scipy import ndimage
+
+    x = np.array([5.0, 1.0, 2.0, 9.0, 3.0, 0.0, 7.0])
+    literal_median = _eq6_literal(x, 2, np.median)
+    literal_mean = _eq6_literal(x, 2, np.mean)
+    for mode in ("reflect", "nearest", "mirror", "constant", "wrap"):
+        assert not np.allclose(ndimage.median_filter(x, size=5, mode=mode), literal_median), mode
+        assert not np.allclose(ndimage.uniform_filter1d(x, 5, mode=mode), literal_mean), mode
+        assert ndimage.median_filter(x, size=5, mode=mode)[2:-2] == pytest.approx(literal_median[2:-2])
+    assert filtering.median_filter(x, 2) == pytest.approx(literal_median)
+    assert filtering.mean_filter(x, 2) == pytest.approx(literal_mean)
+
+
 def test_mean_filter_radius_zero_and_constant_signal():
     x = make_rng(0).normal(size=(20, 3))
     assert np.array_equal(filtering.mean_filter(x, 0), x)

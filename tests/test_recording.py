@@ -89,25 +89,37 @@ def test_azure_body_selection(tmp_path):
         recording.read_azure_json(path, body="tallest")
 
 
-def test_neighbourhood_smoothing_is_the_eq6_mean():
+def test_segmentation_smooths_with_the_eq6_mean():
+    from cpnet_lab.recordings import segmentation
+
+    t = np.arange(40) / 30
     positions = make_rng(4).normal(size=(40, 3))
     for radius in (0, 1, 7, 60):
-        assert recording._neighbourhood_mean(positions, radius) == pytest.approx(
-            filtering.mean_filter(positions, radius), abs=1e-12)
+        expected = np.linalg.norm(np.gradient(filtering.mean_filter(positions, radius), t, axis=0), axis=1)
+        assert segmentation.wrist_speed(t, positions, radius) == pytest.approx(expected, abs=1e-12)
 
 
-def test_recording_imports_no_later_pipeline_stage():
+def test_reader_modules_import_no_later_pipeline_stage():
     import ast
     import inspect
 
-    tree = ast.parse(inspect.getsource(recording))
-    imported = {alias.name for node in ast.walk(tree) if isinstance(node, ast.ImportFrom) and node.level
-                for alias in node.names} | {node.module for node in ast.walk(tree)
-                                            if isinstance(node, ast.ImportFrom) and node.level and node.module}
-    later = {"filtering", "resampling", "preprocessing", "encoding", "simulate", "metrics", "planning"}
-    assert not imported & later, imported & later
+    from cpnet_lab.recordings import azure, csv_readers, jsonstream, segmentation, tidy
+
+    later = {"resampling", "preprocessing", "encoding", "simulate", "metrics", "planning"}
+    for module in (recording, azure, csv_readers, jsonstream, tidy, segmentation):
+        tree = ast.parse(inspect.getsource(module))
+        imported = {node.module.rsplit(".", 1)[-1] for node in ast.walk(tree)
+                    if isinstance(node, ast.ImportFrom) and node.module}
+        assert not imported & later, (module.__name__, imported & later)
     for name in ("load_trajectory", "process_recording", "process_frame", "ProcessedReach"):
         assert not hasattr(recording, name)
+
+
+def test_reader_modules_stay_short():
+    from cpnet_lab.recordings import azure, csv_readers, jsonstream, segmentation, tidy
+
+    for module in (recording, azure, csv_readers, jsonstream, tidy, segmentation):
+        assert len(Path(module.__file__).read_text().splitlines()) <= 700, module.__name__
 
 
 def test_arm_from_kinect_is_the_subject_facing_the_sensor():

@@ -64,42 +64,6 @@ PAPER_TABLE1 = (
     ("O_b", "T_b3", "111100000"),
 )
 
-ERRATA = (
-    Erratum(
-        key="encoding-fig5-rule",
-        where="§2.3, Fig. 5 and the paragraph before Table 1",
-        kind="interpretation",
-        paper="'Taking the straight line as the reference line through the origin and the target "
-              "point … in each track the Point records greater than reference values is 1, others "
-              "value is 0'; Q = 'distance between the point in the trajectory and the origin'.",
-        ours="Reference point i = (i/10)·target on the segment origin→target (the same 11-point "
-             "split); bit i = 1 iff |p_i| > (i/10)|target| (strictly; a tie is 0). Distances are "
-             "Euclidean in 3-D from D0 = (0, 0, 0).",
-        why="The only reading in which the reference line, split like the trajectory, yields one "
-            "reference value per passing point on Fig. 5's Q axis.",
-    ),
-    Erratum(
-        key="encoding-table1-rows",
-        where="Table 1, Fig. 4 and the example after Algorithm 2's definitions (§3)",
-        kind="erratum",
-        paper="Table 1 prints the pairs T_g1 ≻ T_b1 = 000000111 ≻ 111111111, T_g2 ≻ T_b2 = 000001111 ≻ "
-              "111110000 and T_g3 ≻ T_b3 = 111111111 ≻ 111100000; but Fig. 4's three trajectories ranked "
-              "T1 ≻ T3 ≻ T2 give the pairs (T1, T3), (T1, T2), (T3, T2), i.e. T_g2 = 000000111 and "
-              "T_b3 = 111110000, and §3's example writes T_g2 ≻ T_b2 as 000000111 ≻ 111110000. The text "
-              "and Fig. 4 agree with each other; the printed T_g2 and T_b3 match none of Fig. 4's "
-              "trajectories.",
-        ours="Both readings are kept and never mixed: track_data_table() builds Table 1 from recordings "
-             "and their ranking (the Fig. 4 reading, notebook 03); the printed rows are PAPER_TABLE1 / "
-             "paper_table1(), and dataset.TABLE1_PAIRS holds them as comparisons. The reconstructed "
-             "10-trajectory data set contains all five printed outcomes and its ranking satisfies the "
-             "three printed pairs and the three Fig. 4 pairs, so Fig. 6 and Table 2 do not depend on "
-             "which reading is right.",
-        why="The paper gives no way to decide: either the table has two typos (T_g2, T_b3) or Table 1 "
-            "shows pairs of the larger 10-trajectory database rather than of Fig. 4. Keeping both, "
-            "and data consistent with both, is the only reading that loses nothing.",
-    ),
-)
-
 
 def check_trajectory(trajectory, origin_tolerance: float = ORIGIN_TOLERANCE,
                      name: str = "trajectory") -> np.ndarray:
@@ -482,3 +446,42 @@ def plot_point_profile(trajectories: dict):
     ax.grid(alpha=0.3)
     fig.tight_layout()
     return fig
+
+
+# --- errata --------------------------------------------------------------------------------------
+
+ERRATA = (
+    Erratum(
+        key="encoding-fig5-rule",
+        where="§2.3, Fig. 5 and the paragraph before Table 1",
+        kind="interpretation",
+        paper="'Taking the straight line as the reference line through the origin and the target "
+              "point … in each track the Point records greater than reference values is 1, others "
+              "value is 0'; Q = 'distance between the point in the trajectory and the origin'.",
+        ours="Reference point i = (i/10)·target on the segment origin→target (the same 11-point "
+             "split); bit i = 1 iff |p_i| > (i/10)|target| (strictly; a tie is 0). Distances are "
+             "Euclidean in 3-D from D0 = (0, 0, 0).",
+        why="The only reading in which the reference line, split like the trajectory, yields one "
+            "reference value per passing point on Fig. 5's Q axis.",
+    ),
+    Erratum(
+        key="encoding-table1-rows",
+        where="Table 1, Fig. 4 and the example after Algorithm 2's definitions (§3)",
+        kind="erratum",
+        paper="Table 1 prints the pairs T_g1 ≻ T_b1 = 000000111 ≻ 111111111, T_g2 ≻ T_b2 = 000001111 ≻ "
+              "111110000 and T_g3 ≻ T_b3 = 111111111 ≻ 111100000; but Fig. 4's three trajectories ranked "
+              "T1 ≻ T3 ≻ T2 give the pairs (T1, T3), (T1, T2), (T3, T2), i.e. T_g2 = 000000111 and "
+              "T_b3 = 111110000, and §3's example writes T_g2 ≻ T_b2 as 000000111 ≻ 111110000. The text "
+              "and Fig. 4 agree with each other; the printed T_g2 and T_b3 match none of Fig. 4's "
+              "trajectories.",
+        ours="Both readings are kept and never mixed: track_data_table() builds Table 1 from recordings "
+             "and their ranking (the Fig. 4 reading, notebook 03); the printed rows are PAPER_TABLE1 / "
+             "paper_table1(), and dataset.TABLE1_PAIRS holds them as comparisons. The reconstructed "
+             "10-trajectory data set contains all five printed outcomes and its ranking satisfies the "
+             "three printed pairs and the three Fig. 4 pairs, so Fig. 6 and Table 2 do not depend on "
+             "which reading is right.",
+        why="The paper gives no way to decide: either the table has two typos (T_g2, T_b3) or Table 1 "
+            "shows pairs of the larger 10-trajectory database rather than of Fig. 4. Keeping both, "
+            "and data consistent with both, is the only reading that loses nothing.",
+    ),
+)

@@ -18,43 +18,16 @@ per frame), return a new array of the same shape and never modify their input.
 from __future__ import annotations
 
 import numpy as np
+from scipy import ndimage
 
 from cpnet_lab.errata import Erratum
-from cpnet_lab._checks import as_float_array
+from cpnet_lab._checks import as_count, as_float_array
 from cpnet_lab.errors import InputError
 
 __all__ = ["FILTERS", "mean_filter", "median_filter", "apply_filter", "ERRATA"]
 
 #: Names accepted by :func:`apply_filter`.
 FILTERS = ("mean", "median", "none")
-
-ERRATA = (
-    Erratum(
-        key="filtering-eq6-mean-vs-median",
-        where="§2.3, eq. (6) and the sentence before it",
-        kind="erratum",
-        paper="'The mean filtering is a nonlinear signal processing technology based on the order "
-              "statistical theory' — then eq. (6) is an arithmetic mean over the neighbourhood.",
-        ours="Default filter = eq. (6), the arithmetic mean (filter='mean'); the order-statistics "
-             "filter the text describes is available as filter='median' (component-wise median).",
-        why="A mean filter is linear and not an order-statistics filter; the text describes a median "
-            "filter. The formula is the only unambiguous definition, so it is the default.",
-    ),
-    Erratum(
-        key="filtering-eq6-neighbourhood",
-        where="§2.3, eq. (6): 'Omega represents the neighbourhood of fixed radius'",
-        kind="interpretation",
-        paper="Omega is 'the point g(x, y)'s neighbourhood of fixed radius'; f(i, j) are 'the "
-              "coordinates of other points in this neighbourhood' (image notation).",
-        ours="For a time series the neighbourhood is the 2r+1 consecutive tracked frames centred on "
-             "the frame (radius r in frames, default 3 ≈ 0.1 s each side at 30 Hz), the centre frame "
-             "included, shrunk at the two ends so num(f) counts the frames present. Filtering is "
-             "applied per coordinate.",
-        why="The formula is written for images; the frame index is the sequence's analogue of the "
-            "pixel grid. 'Other points' read literally would exclude the centre, which no standard "
-            "mean filter does (include_center=False gives that reading).",
-    ),
-)
 
 
 def _as_positions(positions, name: str = "positions") -> np.ndarray:
@@ -69,17 +42,13 @@ def _as_positions(positions, name: str = "positions") -> np.ndarray:
 
 
 def _check_radius(radius) -> int:
-    if isinstance(radius, bool) or not isinstance(radius, (int, np.integer)) or radius < 0:
-        raise InputError(f"filter radius must be a non-negative integer number of frames, got {radius!r}")
-    return int(radius)
+    return as_count(radius, "filter radius (frames)")
 
 
-def _windows(flat: np.ndarray, radius: int) -> np.ndarray:
-    """Windows of 2 radius + 1 frames centred on each frame, NaN-padded at the ends: (n, d, 2r+1)."""
-    n = flat.shape[0]
-    padded = np.full((n + 2 * radius, flat.shape[1]), np.nan)
-    padded[radius:radius + n] = flat
-    return np.lib.stride_tricks.sliding_window_view(padded, 2 * radius + 1, axis=0)
+def _window_counts(n: int, radius: int) -> np.ndarray:
+    """num(f) of eq. (6): frames present in each frame's window of 2 radius + 1, shape (n,)."""
+    index = np.arange(n)
+    return (np.minimum(index, radius) + np.minimum(n - 1 - index, radius) + 1).astype(float)
 
 
 def mean_filter(positions, radius: int = 3, include_center: bool = True) -> np.ndarray:
@@ -106,14 +75,21 @@ def mean_filter(positions, radius: int = 3, include_center: bool = True) -> np.n
     ------
     InputError
         For a negative or non-integer radius, NaN/inf samples or an empty array.
+
+    Examples
+    --------
+    The window shrinks at the ends, so the first frame averages two samples:
+
+    >>> mean_filter([0.0, 3.0, 6.0, 30.0], radius=1)
+    array([ 1.5,  3. , 13. , 18. ])
     """
     array = _as_positions(positions)
     radius = _check_radius(radius)
+    if not isinstance(include_center, (bool, np.bool_)):
+        raise InputError(f"include_center must be True or False, got {include_center!r}")
     flat = array.reshape(array.shape[0], -1)
-    windows = _windows(flat, radius)
-    present = ~np.isnan(windows)
-    sums = np.where(present, windows, 0.0).sum(axis=-1)
-    counts = present.sum(axis=-1).astype(float)
+    sums = ndimage.correlate1d(flat, np.ones(2 * radius + 1), axis=0, mode="constant", cval=0.0)
+    counts = np.broadcast_to(_window_counts(flat.shape[0], radius)[:, None], flat.shape).copy()
     if not include_center:
         sums = sums - flat
         counts = counts - 1.0
@@ -126,6 +102,9 @@ def mean_filter(positions, radius: int = 3, include_center: bool = True) -> np.n
 def median_filter(positions, radius: int = 3) -> np.ndarray:
     """Order-statistics filter: component-wise median over the same neighbourhood as eq. (6).
 
+    :func:`scipy.ndimage.median_filter` does the interior; the ``radius`` frames at each end, where
+    the eq. (6) window shrinks (no scipy boundary mode shrinks it), take the median of the frames present.
+
     Parameters
     ----------
     positions : array_like, shape (n,) or (n, d)
@@ -137,13 +116,24 @@ def median_filter(positions, radius: int = 3) -> np.ndarray:
     -------
     numpy.ndarray
         Filtered samples, same shape as ``positions``.
+
+    Examples
+    --------
+    A one-frame spike disappears; the end frames use their shrunk windows:
+
+    >>> median_filter([0.0, 0.0, 9.0, 0.0, 1.0], radius=1)
+    array([0. , 0. , 0. , 1. , 0.5])
     """
     array = _as_positions(positions)
     radius = _check_radius(radius)
     if radius == 0:
         return array.copy()
-    windows = _windows(array.reshape(array.shape[0], -1), radius)
-    return np.nanmedian(windows, axis=-1).reshape(array.shape)
+    flat = array.reshape(array.shape[0], -1)
+    n = flat.shape[0]
+    out = ndimage.median_filter(flat, size=(2 * radius + 1, 1), mode="nearest")
+    for k in [*range(min(radius, n)), *range(max(n - radius, radius), n)]:
+        out[k] = np.median(flat[max(k - radius, 0):k + radius + 1], axis=0)
+    return out.reshape(array.shape)
 
 
 def apply_filter(positions, method: str = "mean", radius: int = 3) -> np.ndarray:
@@ -172,3 +162,34 @@ def apply_filter(positions, method: str = "mean", radius: int = 3) -> np.ndarray
         _check_radius(radius)
         return _as_positions(positions).copy()
     raise InputError(f"unknown filter {method!r}; choose one of {FILTERS}")
+
+
+# --- errata --------------------------------------------------------------------------------------
+
+ERRATA = (
+    Erratum(
+        key="filtering-eq6-mean-vs-median",
+        where="§2.3, eq. (6) and the sentence before it",
+        kind="erratum",
+        paper="'The mean filtering is a nonlinear signal processing technology based on the order "
+              "statistical theory' — then eq. (6) is an arithmetic mean over the neighbourhood.",
+        ours="Default filter = eq. (6), the arithmetic mean (filter='mean'); the order-statistics "
+             "filter the text describes is available as filter='median' (component-wise median).",
+        why="A mean filter is linear and not an order-statistics filter; the text describes a median "
+            "filter. The formula is the only unambiguous definition, so it is the default.",
+    ),
+    Erratum(
+        key="filtering-eq6-neighbourhood",
+        where="§2.3, eq. (6): 'Omega represents the neighbourhood of fixed radius'",
+        kind="interpretation",
+        paper="Omega is 'the point g(x, y)'s neighbourhood of fixed radius'; f(i, j) are 'the "
+              "coordinates of other points in this neighbourhood' (image notation).",
+        ours="For a time series the neighbourhood is the 2r+1 consecutive tracked frames centred on "
+             "the frame (radius r in frames, default 3 ≈ 0.1 s each side at 30 Hz), the centre frame "
+             "included, shrunk at the two ends so num(f) counts the frames present. Filtering is "
+             "applied per coordinate.",
+        why="The formula is written for images; the frame index is the sequence's analogue of the "
+            "pixel grid. 'Other points' read literally would exclude the centre, which no standard "
+            "mean filter does (include_center=False gives that reading).",
+    ),
+)

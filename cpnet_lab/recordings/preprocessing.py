@@ -31,8 +31,10 @@ from cpnet_lab.recordings import filtering
 from cpnet_lab.recordings import resampling
 from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import InputError, RecordingError
-from cpnet_lab.recordings.readers import (ReachSegment, arm_frames, check_gaps, drop_untracked, read_recording,
-                        relative_to_rest, rest_pose, segment_reach)
+from cpnet_lab.recordings.azure import arm_frames
+from cpnet_lab.recordings.readers import read_recording
+from cpnet_lab.recordings.segmentation import (ReachSegment, check_gaps, drop_untracked, relative_to_rest,
+                                               rest_pose, segment_reach)
 
 __all__ = [
     "ProcessedReach",
@@ -45,24 +47,6 @@ __all__ = [
     "plot_trajectories",
     "ERRATA",
 ]
-
-ERRATA = (
-    Erratum(
-        key="preprocessing-chain-order",
-        where="§2.3, Algorithm 1, eq. (3)–(6) and 'uniform 11 points'",
-        kind="interpretation",
-        paper="Algorithm 1 collects the tracked frames, eq. (3)–(5) subtract D0, eq. (6) filters, and "
-              "the trajectory is put into 'uniform 11 points'; the order of filtering and cropping and "
-              "what the start point is are not stated.",
-        ours="The filter runs over all tracked frames (rest included) and the result is cropped to the "
-             "detected reach, so the window at the reach's ends sees real neighbours, not a shrunken "
-             "window; the 11 points are resampled from the cropped, filtered frames; row 0 is set to "
-             "D0 = (0, 0, 0) exactly ('Let D0 = (0, 0, 0)') and row 10 is the filtered wrist at the "
-             "reach's last moving frame.",
-        why="Filtering after cropping would bias both ends towards the inside of the reach; the paper "
-            "defines the start point as D0 itself.",
-    ),
-)
 
 
 @dataclass
@@ -418,3 +402,24 @@ def plot_trajectories(trajectories: dict, reference_of: str | None = None):
     ax.set_title("Trajectories from start (D0) to target")
     fig.tight_layout()
     return fig
+
+
+# --- errata --------------------------------------------------------------------------------------
+
+ERRATA = (
+    Erratum(
+        key="preprocessing-chain-order",
+        where="§2.3, Algorithm 1, eq. (3)–(6) and 'uniform 11 points'",
+        kind="interpretation",
+        paper="Algorithm 1 collects the tracked frames, eq. (3)–(5) subtract D0, eq. (6) filters, and "
+              "the trajectory is put into 'uniform 11 points'; the order of filtering and cropping and "
+              "what the start point is are not stated.",
+        ours="The filter runs over all tracked frames (rest included) and the result is cropped to the "
+             "detected reach, so the window at the reach's ends sees real neighbours, not a shrunken "
+             "window; the 11 points are resampled from the cropped, filtered frames; row 0 is set to "
+             "D0 = (0, 0, 0) exactly ('Let D0 = (0, 0, 0)') and row 10 is the filtered wrist at the "
+             "reach's last moving frame.",
+        why="Filtering after cropping would bias both ends towards the inside of the reach; the paper "
+            "defines the start point as D0 itself.",
+    ),
+)

@@ -23,23 +23,6 @@ N_POINTS = 11
 #: Names accepted by :func:`resample`.
 RESAMPLING = ("time", "arc_length")
 
-ERRATA = (
-    Erratum(
-        key="resampling-uniform-11",
-        where="§2.3, 'uniform 11 points'",
-        kind="interpretation",
-        paper="'We put the new data set D of each trajectory uniform 11 points' (start, nine passing "
-              "points, target).",
-        ours="Default: 11 instants uniform in time between the reach's start and end (method='time'), "
-             "positions linearly interpolated between tracked frames. Option method='arc_length': 11 "
-             "points uniform in cumulative path length.",
-        why="With the protocol's fixed 3–4 s reach, time-uniform points make the Fig. 5 bits describe "
-            "how far the wrist has got at each tenth of the movement, which is what distinguishes "
-            "T1 (late) from T2 (early) in Fig. 4. Arc-length points on a straight path at any speed "
-            "would all lie on the reference, so the paper's codes could not arise from speed alone.",
-    ),
-)
-
 
 def _check(times, positions, n_points):
     t = as_float_array(times, "times", shape=(None,))
@@ -132,3 +115,23 @@ def resample(times, positions, n_points: int = N_POINTS, method: str = "time") -
     out = np.column_stack([np.interp(grid, axis, p[:, k]) for k in range(p.shape[1])])
     out[0], out[-1] = p[0], p[-1]
     return out
+
+
+# --- errata --------------------------------------------------------------------------------------
+
+ERRATA = (
+    Erratum(
+        key="resampling-uniform-11",
+        where="§2.3, 'uniform 11 points'",
+        kind="interpretation",
+        paper="'We put the new data set D of each trajectory uniform 11 points' (start, nine passing "
+              "points, target).",
+        ours="Default: 11 instants uniform in time between the reach's start and end (method='time'), "
+             "positions linearly interpolated between tracked frames. Option method='arc_length': 11 "
+             "points uniform in cumulative path length.",
+        why="With the protocol's fixed 3–4 s reach, time-uniform points make the Fig. 5 bits describe "
+            "how far the wrist has got at each tenth of the movement, which is what distinguishes "
+            "T1 (late) from T2 (early) in Fig. 4. Arc-length points on a straight path at any speed "
+            "would all lie on the reference, so the paper's codes could not arise from speed alone.",
+    ),
+)
