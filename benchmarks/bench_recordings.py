@@ -59,7 +59,7 @@ def make_azure_json(path: Path, n_frames: int = AZURE_FRAMES) -> None:
         for k in range(n_frames):
             body = bodies[k % len(bodies)]
             joints = np.asarray(body["joint_positions"]) + rng.normal(0.0, 2.0, (32, 3))
-            positions = ",".join(f"[{x:.3f},{y:.3f},{z:.3f}]" for x, y, z in joints)
+            positions = ",".join(f"[{x:.4f},{y:.4f},{z:.4f}]" for x, y, z in joints)
             entry = ('{"bodies":[{"body_id":1,"joint_positions":[' + positions + ']}],"frame_id":'
                      f'{k},"num_bodies":1,"timestamp_usec":{round(k * 1e6 / 30)}}}')
             out.write(("," if k else "") + entry)

@@ -19,7 +19,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from cpnet_lab.errata import Erratum
-from cpnet_lab._checks import as_float_array
+from cpnet_lab._checks import as_count, as_finite, as_float_array
 from cpnet_lab.errors import EncodingError
 
 __all__ = [
@@ -89,6 +89,7 @@ def check_trajectory(trajectory, origin_tolerance: float = ORIGIN_TOLERANCE,
         Wrong shape, NaN/inf, a start away from the origin (not D0-relative) or
         a target at the origin.
     """
+    origin_tolerance = as_finite(origin_tolerance, "origin_tolerance (m)", error=EncodingError, minimum=0)
     array = as_float_array(trajectory, f"{name} (start, P1..P9, target)", shape=(N_POINTS, 3),
                            error=EncodingError)
     if not np.all(np.isfinite(array)):
@@ -123,10 +124,16 @@ def reference_line(target, n_points: int = N_POINTS) -> np.ndarray:
     EncodingError
         ``target`` not numeric, not of shape (3,), not finite or at the
         origin; ``n_points`` not an integer >= 2.
+
+    Examples
+    --------
+    >>> reference_line([0.0, 0.3, -0.3], n_points=3)
+    array([[ 0.  ,  0.  , -0.  ],
+           [ 0.  ,  0.15, -0.15],
+           [ 0.  ,  0.3 , -0.3 ]])
     """
     target = as_float_array(target, "target", shape=(3,), error=EncodingError)
-    if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) or n_points < 2:
-        raise EncodingError(f"n_points must be an integer >= 2, got {n_points!r}")
+    n_points = as_count(n_points, "n_points", minimum=2, error=EncodingError)
     if not np.all(np.isfinite(target)):
         raise EncodingError(f"target must be a finite 3-vector, got {target!r}")
     if np.linalg.norm(target) <= 1e-9:
@@ -187,6 +194,17 @@ def encode(trajectory, name: str = "trajectory") -> np.ndarray:
     ------
     EncodingError
         See :func:`check_trajectory`.
+
+    Examples
+    --------
+    A reach that lags behind the straight-line reference at every passing point, and one ahead of it:
+
+    >>> s = np.linspace(0.0, 1.0, 11) ** 3
+    >>> pattern_to_string(encode(np.outer(s, [0.0, 0.3, -0.3])))
+    '000000000'
+    >>> s = np.linspace(0.0, 1.0, 11) ** 0.5
+    >>> pattern_to_string(encode(np.outer(s, [0.0, 0.3, -0.3])))
+    '111111111'
     """
     return point_profile(trajectory, name=name)["bit"].to_numpy()[1:-1].astype(int)
 
@@ -218,6 +236,9 @@ def encoding_margins(trajectory, name: str = "trajectory") -> np.ndarray:
 
 def _bits(bits, name="pattern") -> np.ndarray:
     array = np.asarray(bits)
+    if array.dtype.kind not in "iuf":
+        raise EncodingError(f"{name} must hold the numbers 0 and 1, got {array.dtype} values "
+                            f"{array.tolist()!r}"[:200])
     if array.shape != (N_BITS,):
         raise EncodingError(f"{name} must have 9 entries (P1..P9), got shape {array.shape}")
     if not np.all(np.isin(array, (0, 1))):

@@ -1,21 +1,19 @@
 """The one-call §2.3 chain: recording → 11-point wrist trajectory (Alg. 1, eq. 3–6, resampling).
 
-read (:mod:`cpnet_lab.recordings.readers`) → :func:`~cpnet_lab.recordings.readers.drop_untracked`
-(Alg. 1: skip and count untracked frames) →
-:func:`~cpnet_lab.recordings.readers.segment_reach` (start/end from wrist speed) →
-:func:`~cpnet_lab.recordings.readers.check_gaps` → :func:`~cpnet_lab.recordings.readers.rest_pose`
-(D0) → :func:`~cpnet_lab.recordings.readers.relative_to_rest` (eq. 3–5) → filter
+read (:func:`~cpnet_lab.recordings.readers.read_recording`) →
+:func:`~cpnet_lab.recordings.segmentation.drop_untracked` (Alg. 1: skip and count untracked frames) →
+:func:`~cpnet_lab.recordings.segmentation.segment_reach` (start/end from wrist speed) →
+:func:`~cpnet_lab.recordings.segmentation.check_gaps` →
+:func:`~cpnet_lab.recordings.segmentation.rest_pose` (D0) →
+:func:`~cpnet_lab.recordings.segmentation.relative_to_rest` (eq. 3–5) → filter
 (eq. 6, :mod:`cpnet_lab.recordings.filtering`) → crop to the reach → resample to 11 points
 (:mod:`cpnet_lab.recordings.resampling`).
 
 :func:`process_recording` (a file) and :func:`process_frame` (a reader's
 DataFrame) run it and keep every intermediate in a :class:`ProcessedReach`;
 :func:`load_trajectory` returns just the (11, 3) trajectory.  The Fig. 3 and
-Fig. 4 drawings and the filter comparison plot the chain's output.
-
-In the pipeline this module comes after resampling and before encoding; it
-imports :mod:`~cpnet_lab.recordings.readers`, :mod:`~cpnet_lab.recordings.filtering` and
-:mod:`~cpnet_lab.recordings.resampling` only.  No input file is ever modified.
+Fig. 4 drawings and the filter comparison plot the chain's output.  No input
+file is ever modified.
 """
 
 from __future__ import annotations
@@ -27,6 +25,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from cpnet_lab._checks import as_count, as_finite, as_float_array
 from cpnet_lab.recordings import filtering
 from cpnet_lab.recordings import resampling
 from cpnet_lab.errata import Erratum
@@ -125,7 +124,10 @@ def process_frame(recording: pd.DataFrame, *, filter: str = "mean", radius: int 
         Too few tracked frames, no reach, a long gap, no rest before the reach, or a
         target closer than ``min_target_distance`` to D0; the message names the source.
     """
-    source = recording.attrs.get("source", "<recording>")
+    source = recording.attrs.get("source", "<recording>") if isinstance(recording, pd.DataFrame) else "<recording>"
+    _check_values(source, filter, radius, resampling_method, n_points, min_target_distance)
+    if d0 is not None:
+        d0 = as_float_array(d0, f"{source}: d0 (rest position in the camera frame, m)", shape=(3,))
     options = dict(filter=filter, radius=radius, resampling_method=resampling_method, n_points=n_points,
                    speed_threshold=speed_threshold, speed_fraction=speed_fraction,
                    min_moving_frames=min_moving_frames, smoothing_radius=smoothing_radius,
@@ -143,7 +145,7 @@ def process_frame(recording: pd.DataFrame, *, filter: str = "mean", radius: int 
                              f"are needed for {n_points} points")
     check_gaps(tracked, segment, max_gap_s)
     camera = tracked[["x", "y", "z"]].to_numpy(float)
-    rest = rest_pose(tracked, segment, rest_window_s) if d0 is None else np.asarray(d0, dtype=float)
+    rest = rest_pose(tracked, segment, rest_window_s) if d0 is None else d0
     relative = relative_to_rest(camera, rest)
     frames = pd.DataFrame({"t": tracked["t"].to_numpy(float), "x": relative[:, 0], "y": relative[:, 1],
                            "z": relative[:, 2], "cam_x": camera[:, 0], "cam_y": camera[:, 1],
@@ -161,6 +163,18 @@ def process_frame(recording: pd.DataFrame, *, filter: str = "mean", radius: int 
                              f"{min_target_distance} m), so the Fig. 5 reference line is undefined")
     return ProcessedReach(source, recording, frames, tracked.attrs["skipped_frames"], segment, rest,
                           filtered, trajectory, options)
+
+
+def _check_values(source, filter, radius, resampling_method, n_points, min_target_distance) -> None:
+    """The chain's own option values (the steps check theirs); an InputError names the option."""
+    if not isinstance(filter, str) or filter not in filtering.FILTERS:
+        raise InputError(f"{source}: unknown filter {filter!r}; choose one of {filtering.FILTERS}")
+    if not isinstance(resampling_method, str) or resampling_method not in resampling.RESAMPLING:
+        raise InputError(f"{source}: unknown resampling_method {resampling_method!r}; choose one of "
+                         f"{resampling.RESAMPLING}")
+    as_count(radius, f"{source}: radius (filter radius, frames)")
+    as_count(n_points, f"{source}: n_points", minimum=2)
+    as_finite(min_target_distance, f"{source}: min_target_distance (m)", minimum=0)
 
 
 def process_recording(path, *, format: str = "auto", reader_options: dict | None = None,
@@ -242,6 +256,15 @@ def load_trajectory(path, **options) -> np.ndarray:
     numpy.ndarray, shape (n_points, 3)
         Metres, D0-relative, paper's Kinect axes; row 0 is the origin D0, the
         last row the target, the rows between the passing points P1..P9 (11 points by default).
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import cpnet_lab
+    >>> path = Path(cpnet_lab.__file__).parents[1] / "tests/data/recordings/reach_xyz.csv"
+    >>> trajectory = load_trajectory(path)
+    >>> trajectory.shape, trajectory[0].tolist(), trajectory[-1].round(2).tolist()
+    ((11, 3), [0.0, 0.0, 0.0], [0.0, 0.3, -0.3])
     """
     return process_recording(path, **options).trajectory
 
