@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from cpnet_lab.errata import Erratum
-from cpnet_lab._checks import as_float_array
+from cpnet_lab._checks import as_count, as_float_array
 from cpnet_lab.errors import InputError
 
 __all__ = ["N_POINTS", "RESAMPLING", "resample", "resample_times", "ERRATA"]
@@ -29,8 +29,7 @@ def _check(times, positions, n_points):
     p = as_float_array(positions, "positions", shape=(None, None))
     if p.shape[0] != t.shape[0]:
         raise InputError(f"need times of shape (n,) and positions of shape (n, d), got {t.shape} and {p.shape}")
-    if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) or n_points < 2:
-        raise InputError(f"n_points must be an integer >= 2, got {n_points!r}")
+    n_points = as_count(n_points, "n_points", minimum=2)
     if t.shape[0] < n_points:
         raise InputError(f"{t.shape[0]} samples are too few to resample to {n_points} points; "
                          f"the reach needs at least {n_points} tracked frames")
@@ -67,8 +66,7 @@ def resample_times(times, n_points: int = N_POINTS) -> np.ndarray:
     t = as_float_array(times, "times", shape=(None,))
     if t.shape[0] < 2:
         raise InputError(f"times needs at least two samples, got shape {t.shape}")
-    if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) or n_points < 2:
-        raise InputError(f"n_points must be an integer >= 2, got {n_points!r}")
+    n_points = as_count(n_points, "n_points", minimum=2)
     if not (np.isfinite(t[0]) and np.isfinite(t[-1])):
         raise InputError(f"times must start and end with finite values, got {t[0]} and {t[-1]}")
     return np.linspace(t[0], t[-1], n_points)
@@ -99,6 +97,17 @@ def resample(times, positions, n_points: int = N_POINTS, method: str = "time") -
     InputError
         Fewer samples than ``n_points``, non-increasing times, NaN, a path of
         zero length with ``method="arc_length"`` or an unknown method.
+
+    Examples
+    --------
+    A wrist that speeds up: time-uniform points crowd at the start, arc-length points are even.
+
+    >>> t = np.linspace(0.0, 1.0, 21)
+    >>> p = np.column_stack([t ** 2, np.zeros(21)])
+    >>> resample(t, p, n_points=5)[:, 0].round(4).tolist()
+    [0.0, 0.0625, 0.25, 0.5625, 1.0]
+    >>> resample(t, p, n_points=5, method="arc_length")[:, 0].round(4).tolist()
+    [0.0, 0.25, 0.5, 0.75, 1.0]
     """
     t, p = _check(times, positions, n_points)
     if method == "time":

@@ -182,6 +182,7 @@ def segment_reach(frames: pd.DataFrame, speed_threshold: float = 0.05, speed_fra
     speed_fraction = as_finite(speed_fraction, f"{source}: speed_fraction", minimum=0, maximum=1,
                                open_maximum=True)
     min_moving_frames = as_count(min_moving_frames, f"{source}: min_moving_frames", minimum=1)
+    smoothing_radius = as_count(smoothing_radius, f"{source}: smoothing_radius (frames)")
     _columns(frames, ("t", "x", "y", "z"), source)
     t = frames["t"].to_numpy(float)
     p = frames[["x", "y", "z"]].to_numpy(float)

@@ -114,6 +114,8 @@ def read_text(path) -> str:
     str
     """
     path = check_path(path)
+    if path.is_dir():
+        raise RecordingError(f"{path}: is a directory, not a recording file")
     if not path.is_file():
         raise RecordingError(f"{path}: no such recording file")
     try:

@@ -1,0 +1,328 @@
+"""Bad-input catalogue of the recordings stage: readers, the §2.3 chain, filters, resampling, encoding.
+
+Each case builds its input (files under ``tmp_path``), asserts the error class and that the message
+names the offending file, field or value, and runs under a per-case time limit (hostile JSON must
+fail fast, not hang or recurse).
+"""
+
+import json
+import signal
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cpnet_lab import recordings
+from cpnet_lab.errors import CpnetLabError, EncodingError, InputError, RecordingError
+
+DATA = Path(__file__).parent / "data" / "recordings"
+LIMIT_S = 20                                             # per case; the slowest case takes < 1 s
+
+
+def _file(folder: Path, name: str, text: str) -> Path:
+    path = folder / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def _azure(folder: Path, name: str, change) -> Path:
+    """reach_azure.json with ``change(document)`` applied."""
+    document = json.loads((DATA / "reach_azure.json").read_text())
+    change(document)
+    return _file(folder, name, json.dumps(document))
+
+
+def _set_first(field, value):
+    def change(document):
+        document["frames"][0][field] = value
+    return change
+
+
+def _set_wrist(value):
+    def change(document):
+        document["frames"][0]["bodies"][0]["joint_positions"][14] = value
+    return change
+
+
+def _scale_positions(factor):
+    def change(document):
+        for frame in document["frames"]:
+            for body in frame["bodies"]:
+                body["joint_positions"] = [[v * factor for v in joint] for joint in body["joint_positions"]]
+    return change
+
+
+def _xyz_row(folder: Path, name: str, row: int, column: int, value: str) -> Path:
+    """reach_xyz.csv with cell (data row ``row``, ``column``) replaced; file line = row + 2."""
+    lines = (DATA / "reach_xyz.csv").read_text().splitlines()
+    cells = lines[row + 1].split(",")
+    cells[column] = value
+    lines[row + 1] = ",".join(cells)
+    return _file(folder, name, "\n".join(lines) + "\n")
+
+
+def _xyz_scaled(folder: Path, name: str, factor: float) -> Path:
+    lines = (DATA / "reach_xyz.csv").read_text().splitlines()
+    out = [lines[0]]
+    for line in lines[1:]:
+        t, *xyz = line.split(",")
+        out.append(",".join([t] + [f"{float(v) * factor:.5f}" if v else "" for v in xyz]))
+    return _file(folder, name, "\n".join(out) + "\n")
+
+
+def _still_xyz(folder: Path) -> Path:
+    """A camera-space wrist that barely moves (1 mm over 2.5 s)."""
+    t = np.arange(75) / 30
+    rows = [f"{s:.6f},-0.2,{-0.1 + 0.001 * s / 2.5:.6f},2.5" for s in t]
+    return _file(folder, "still_xyz.csv", "t,x,y,z\n" + "\n".join(rows) + "\n")
+
+
+def _v2_edit(folder: Path, name: str, column: str, value: str) -> Path:
+    """reach_kinect_v2.csv with ``column`` of the first wrist row (line 3) set to ``value``."""
+    lines = (DATA / "reach_kinect_v2.csv").read_text().splitlines()
+    header = lines[0].split(",")
+    cells = lines[2].split(",")
+    cells[header.index(column)] = value
+    lines[2] = ",".join(cells)
+    return _file(folder, name, "\n".join(lines) + "\n")
+
+
+XYZ = DATA / "reach_xyz.csv"
+AZURE = DATA / "reach_azure.json"
+V2 = DATA / "reach_kinect_v2.csv"
+GOOD = np.outer(np.linspace(0, 1, 11), [0.0, 0.3, -0.3])
+TIMES = np.arange(20) / 30.0
+POINTS = np.zeros((20, 3))
+
+
+def _chain(**options):
+    return lambda d, env: recordings.load_trajectory(XYZ, **options)
+
+
+def _empty_data(call):
+    def run(d, env):
+        env.setenv("CPNET_LAB_DATA", str(d))
+        return call()
+    return run
+
+
+CASES = [
+    # --- paths and formats --------------------------------------------------------------------------
+    ("path-none", lambda d, env: recordings.read_recording(None), InputError, r"path .* got NoneType None"),
+    ("path-int", lambda d, env: recordings.read_recording(42), InputError, r"got int 42"),
+    ("path-bytes", lambda d, env: recordings.read_recording(b"a.json"), InputError, r"got bytes b'a.json'"),
+    ("path-empty-string", lambda d, env: recordings.read_recording(""), InputError, r"path is an empty string"),
+    ("chain-path-none", lambda d, env: recordings.load_trajectory(None), InputError, r"got NoneType None"),
+    ("path-directory", lambda d, env: recordings.read_recording(d / "."), RecordingError,
+     r"is a directory, not a recording file"),
+    ("path-missing", lambda d, env: recordings.read_recording(d / "missing.csv"), RecordingError,
+     r"missing\.csv: no such recording file"),
+    ("format-unknown", lambda d, env: recordings.read_recording(XYZ, format="mp4"), InputError,
+     r"reach_xyz\.csv: unknown recording format 'mp4'"),
+    ("format-unhashable", lambda d, env: recordings.read_recording(XYZ, format=["xyz_csv"]), InputError,
+     r"unknown recording format \['xyz_csv'\]"),
+    ("option-unknown", lambda d, env: recordings.read_recording(XYZ, colour="red"), InputError,
+     r"unknown option\(s\) \['colour'\]"),
+    ("binary-file", lambda d, env: recordings.read_recording(_bytes(d, "blob.csv", b"\xff\xfe\x00\x81" * 50)),
+     RecordingError, r"blob\.csv: not UTF-8 text"),
+    # --- Azure JSON: hostile structure (hang / recursion class) -------------------------------------
+    ("json-nested-100000-in-frames",
+     lambda d, env: recordings.read_recording(_file(d, "deep.json", '{"frames": [' + "[" * 100_000 +
+                                                                   "]" * 100_000 + "]}")),
+     RecordingError, r"deep\.json: the JSON cannot be read: nested more deeply"),
+    ("json-nested-100000-top-level",
+     lambda d, env: recordings.read_recording(_file(d, "deep_top.json", "[" * 100_000 + "]" * 100_000)),
+     RecordingError, r"deep_top\.json: .*nested more deeply"),
+    ("json-nested-100000-in-joint-names",
+     lambda d, env: recordings.read_recording(_file(d, "deep_names.json", '{"joint_names": ' + "[" * 100_000 +
+                                                    "]" * 100_000 + ', "frames": []}')),
+     RecordingError, r"deep_names\.json: .*nested more deeply"),
+    ("json-5000-digit-integer",
+     lambda d, env: recordings.read_recording(_file(d, "digits.json", '{"frames": [{"timestamp_usec": ' +
+                                                    "7" * 5000 + ', "bodies": []}]}')),
+     RecordingError, r"digits\.json: the JSON cannot be read: .*5000 digits"),
+    ("json-truncated", lambda d, env: recordings.read_recording(DATA / "truncated_azure.json"), RecordingError,
+     r"truncated_azure\.json: not valid JSON"),
+    ("json-top-level-list", lambda d, env: recordings.read_recording(_file(d, "list.json", "[1, 2]")),
+     RecordingError, r"list\.json: not an Azure Kinect body-tracking document"),
+    ("json-frames-object", lambda d, env: recordings.read_recording(_file(d, "obj.json", '{"frames": {}}')),
+     RecordingError, r"obj\.json: 'frames' must be a list"),
+    ("json-infinite-timestamp",
+     lambda d, env: recordings.read_recording(_file(d, "inf.json", '{"frames": [{"timestamp_usec": 1e400, '
+                                                                  '"bodies": []}]}')),
+     RecordingError, r"inf\.json: timestamp of frame 0 is not a finite number \(inf\)"),
+    # --- Azure JSON: wrong values -------------------------------------------------------------------
+    ("json-time-noon", lambda d, env: recordings.read_recording(_azure(d, "noon.json", _set_first("timestamp_usec", "noon"))),
+     RecordingError, r"noon\.json: frame 0: 'timestamp_usec' must be a number, got 'noon'"),
+    ("json-time-bool", lambda d, env: recordings.read_recording(_azure(d, "tbool.json", _set_first("timestamp_usec", True))),
+     RecordingError, r"tbool\.json: frame 0: 'timestamp_usec' must be a number, got True"),
+    ("json-coordinate-abc", lambda d, env: recordings.read_recording(_azure(d, "abc.json", _set_wrist([1.0, "abc", 2.0]))),
+     RecordingError, r"abc\.json: frame 0: joint 'WRIST_RIGHT' position \[1\.0, 'abc', 2\.0\] is not three numbers"),
+    ("json-coordinate-bool", lambda d, env: recordings.read_recording(_azure(d, "cbool.json", _set_wrist([True, 1.0, 2.0]))),
+     RecordingError, r"cbool\.json: frame 0: joint 'WRIST_RIGHT' position \[True, 1\.0, 2\.0\]"),
+    ("json-coordinate-two-values", lambda d, env: recordings.read_recording(_azure(d, "two.json", _set_wrist([1.0, 2.0]))),
+     RecordingError, r"two\.json: frame 0: joint 'WRIST_RIGHT' position has 2 values, expected 3"),
+    ("json-joint-unknown", lambda d, env: recordings.read_recording(AZURE, joint="WRIST_MIDDLE"), RecordingError,
+     r"reach_azure\.json: unknown joint 'WRIST_MIDDLE'"),
+    ("json-joint-none", lambda d, env: recordings.read_recording(AZURE, joint=None), RecordingError,
+     r"reach_azure\.json: unknown joint None"),
+    ("json-body-word", lambda d, env: recordings.read_recording(AZURE, body="tallest"), InputError,
+     r"body must be 'first' or an integer body_id, got 'tallest'"),
+    ("json-body-bool", lambda d, env: recordings.read_recording(AZURE, body=True), InputError,
+     r"body must be 'first' or an integer body_id, got True"),
+    ("units-unknown", lambda d, env: recordings.read_recording(AZURE, units="inch"), InputError,
+     r"reach_azure\.json: unknown length unit 'inch'"),
+    ("units-none", lambda d, env: recordings.read_recording(XYZ, units=None), InputError,
+     r"reach_xyz\.csv: unknown length unit None"),
+    ("json-metres-read-as-millimetres",
+     lambda d, env: recordings.read_recording(_azure(d, "metres.json", _scale_positions(0.001))),
+     RecordingError, r"metres\.json: .*are these metres read as millimetres\? Pass units='m'"),
+    # --- CSV ----------------------------------------------------------------------------------------
+    ("xyz-three-column-names", lambda d, env: recordings.read_xyz_csv(XYZ, columns=("t", "x", "y")), InputError,
+     r"reach_xyz\.csv: columns \(time, x, y, z\) must be 4 distinct column names .*\('t', 'x', 'y'\)"),
+    ("xyz-column-names-string", lambda d, env: recordings.read_xyz_csv(XYZ, columns="txyz"), InputError,
+     r"must be 4 distinct column names \(strings\), got 'txyz'"),
+    ("xyz-coordinate-abc", lambda d, env: recordings.read_recording(_xyz_row(d, "abc.csv", 3, 1, "abc")),
+     RecordingError, r"abc\.csv: row 5: column 'x' = 'abc' is not a number"),
+    ("xyz-time-noon", lambda d, env: recordings.read_recording(_xyz_row(d, "noon.csv", 3, 0, "noon")),
+     RecordingError, r"noon\.csv: row 5: column 't' = 'noon' is not a number"),
+    ("xyz-metres-read-as-centimetres", lambda d, env: recordings.read_recording(XYZ, units="cm"), RecordingError,
+     r"reach_xyz\.csv: the wrist is a median 2\.4 cm from the sensor read as 'cm'.*are these metres read as "
+     r"centimetres\? Pass units='m'"),
+    ("chain-metres-read-as-centimetres",
+     lambda d, env: recordings.load_trajectory(XYZ, reader_options={"units": "cm"}), RecordingError,
+     r"reach_xyz\.csv: .*metres read as centimetres\? Pass units='m'"),
+    ("xyz-centimetres-read-as-metres", lambda d, env: recordings.read_recording(_xyz_scaled(d, "cm.csv", 100.0)),
+     RecordingError, r"cm\.csv: wrist coordinates up to 250\.0 m read as 'm'.*are these centimetres read as "
+     r"metres\? Pass units='cm'"),
+    ("xyz-millimetres-read-as-metres", lambda d, env: recordings.read_recording(DATA / "millimetres_xyz.csv"),
+     RecordingError, r"millimetres_xyz\.csv: .*are these millimetres read as metres\? Pass units='mm'"),
+    ("xyz-time-unit-unknown", lambda d, env: recordings.read_xyz_csv(XYZ, time_unit="hours"), InputError,
+     r"reach_xyz\.csv: unknown time unit 'hours'"),
+    ("xyz-tracked-word", lambda d, env: recordings.read_xyz_csv(_tracked(d, "yes"), tracked_column="tracked"),
+     RecordingError, r"tracked_yes\.csv: row 2: 'tracked' = 'yes' is not 0/1 or true/false"),
+    ("xyz-tracked-column-int", lambda d, env: recordings.read_xyz_csv(XYZ, tracked_column=1), InputError,
+     r"tracked_column must be a column name \(str\) or None, got 1"),
+    ("v2-state-maybe", lambda d, env: recordings.read_recording(_v2_edit(d, "state.csv", "TrackingState", "Maybe")),
+     RecordingError, r"state\.csv: row 3: 'TrackingState' = 'Maybe' is not a Kinect v2 TrackingState"),
+    ("v2-coordinate-abc", lambda d, env: recordings.read_recording(_v2_edit(d, "v2abc.csv", "X", "abc")),
+     RecordingError, r"v2abc\.csv: row 3: column 'X' = 'abc' is not a number"),
+    ("v2-time-noon", lambda d, env: recordings.read_recording(_v2_edit(d, "v2noon.csv", "RelativeTime", "noon")),
+     RecordingError, r"v2noon\.csv: row 3: time 'noon' is not a number"),
+    ("v2-joint-none", lambda d, env: recordings.read_kinect_v2_csv(V2, joint=None), InputError,
+     r"joint must be a Kinect v2 JointType name .*got None"),
+    ("v2-two-xyz-columns", lambda d, env: recordings.read_kinect_v2_csv(V2, xyz_columns=("X", "Y")), InputError,
+     r"xyz_columns must be 3 distinct column names .*\('X', 'Y'\)"),
+    ("v2-accept-inferred-string", lambda d, env: recordings.read_kinect_v2_csv(V2, accept_inferred="yes"),
+     InputError, r"accept_inferred must be True or False, got 'yes'"),
+    # --- the chain's thresholds and options ---------------------------------------------------------
+    ("speed-threshold-nan", _chain(speed_threshold=float("nan")), InputError,
+     r"reach_xyz\.csv: speed_threshold \(m/s\) must be a finite real number, got nan"),
+    ("speed-threshold-string", _chain(speed_threshold="0.05"), InputError,
+     r"speed_threshold \(m/s\) must be a real number, got '0\.05' \(str\)"),
+    ("speed-threshold-bool", _chain(speed_threshold=True), InputError,
+     r"speed_threshold \(m/s\) must be a real number, got True \(bool\)"),
+    ("speed-fraction-above-one", _chain(speed_fraction=1.5), InputError,
+     r"speed_fraction must be in \[0, 1\), got 1\.5"),
+    ("min-moving-frames-float", _chain(min_moving_frames=2.5), InputError,
+     r"min_moving_frames must be an integer >= 1, got 2\.5"),
+    ("smoothing-radius-negative", _chain(smoothing_radius=-1), InputError,
+     r"smoothing_radius \(frames\) must be an integer >= 0, got -1"),
+    ("radius-string", _chain(radius="3"), InputError, r"radius \(filter radius, frames\) must be an integer >= 0, got '3'"),
+    ("radius-bool", _chain(radius=True), InputError, r"radius \(filter radius, frames\) must be an integer >= 0, got True"),
+    ("filter-unknown", _chain(filter="gauss"), InputError, r"reach_xyz\.csv: unknown filter 'gauss'"),
+    ("resampling-unknown", _chain(resampling_method="space"), InputError, r"unknown resampling_method 'space'"),
+    ("n-points-string", _chain(n_points="11"), InputError, r"n_points must be an integer >= 2, got '11'"),
+    ("rest-window-zero", _chain(rest_window_s=0), InputError, r"rest_window_s \(s\) must be > 0, got 0"),
+    ("max-gap-string", _chain(max_gap_s="0.3"), InputError, r"max_gap_s \(s\) must be a real number, got '0\.3'"),
+    ("d0-string", _chain(d0="origin"), InputError, r"d0 \(rest position .*\) must be .* the string 'origin'"),
+    ("d0-two-values", _chain(d0=[0.0, 0.0]), InputError, r"d0 \(rest position .*\) must have shape \(3,\), got shape \(2,\)"),
+    ("min-target-distance-nan", _chain(min_target_distance=float("nan")), InputError,
+     r"min_target_distance \(m\) must be a finite real number, got nan"),
+    ("reader-options-list", _chain(reader_options=["units"]), InputError,
+     r"reader_options must be a dict of reader keywords, got list"),
+    ("wrist-hardly-moves", lambda d, env: recordings.load_trajectory(_still_xyz(d)), RecordingError,
+     r"still_xyz\.csv: no reach found .*peak 0\.00\d m/s\).*hardly moves or the coordinates are in another "
+     r"unit \(the file was read with units='m'\)"),
+    ("segment-not-a-frame", lambda d, env: recordings.segment_reach("frames"), InputError,
+     r"expected a reader's pandas\.DataFrame .*got str"),
+    ("drop-untracked-missing-column",
+     lambda d, env: recordings.drop_untracked(recordings.read_recording(XYZ).drop(columns="tracked")),
+     InputError, r"reach_xyz\.csv: recording lacks column\(s\) \['tracked'\]"),
+    ("relative-to-rest-nan", lambda d, env: recordings.relative_to_rest(POINTS, [np.nan, 0.0, 0.0]), InputError,
+     r"d0 must be a finite 3-vector"),
+    ("wrist-speed-string", lambda d, env: recordings.wrist_speed("abc", POINTS), InputError,
+     r"times must be .* the string 'abc'"),
+    # --- filters and resampling ---------------------------------------------------------------------
+    ("mean-filter-string", lambda d, env: recordings.mean_filter("abc"), InputError, r"positions must be .* the string 'abc'"),
+    ("median-filter-radius-float", lambda d, env: recordings.median_filter(POINTS, radius=1.5), InputError,
+     r"filter radius \(frames\) must be an integer >= 0, got 1\.5"),
+    ("mean-filter-include-center-string", lambda d, env: recordings.mean_filter(POINTS, include_center="no"),
+     InputError, r"include_center must be True or False, got 'no'"),
+    ("apply-filter-unknown", lambda d, env: recordings.apply_filter(POINTS, "gauss"), InputError,
+     r"unknown filter 'gauss'"),
+    ("resample-n-points-bool", lambda d, env: recordings.resample(TIMES, POINTS, n_points=True), InputError,
+     r"n_points must be an integer >= 2, got True"),
+    ("resample-decreasing-times", lambda d, env: recordings.resample(TIMES[::-1], POINTS), InputError,
+     r"times must increase strictly; times\[0\] = 0\.63"),
+    ("resample-method-unknown", lambda d, env: recordings.resample(TIMES, POINTS, method="space"), InputError,
+     r"unknown resampling method 'space'"),
+    # --- encoding -----------------------------------------------------------------------------------
+    ("encode-string", lambda d, env: recordings.encode("abc"), EncodingError, r"the string 'abc'"),
+    ("encode-nan", lambda d, env: recordings.encode(np.full((11, 3), np.nan)), EncodingError,
+     r"trajectory: trajectory contains NaN or inf"),
+    ("encode-origin-tolerance-string", lambda d, env: recordings.check_trajectory(GOOD, origin_tolerance="0.02"),
+     EncodingError, r"origin_tolerance \(m\) must be a real number, got '0\.02'"),
+    ("reference-line-origin", lambda d, env: recordings.reference_line([0.0, 0.0, 0.0]), EncodingError,
+     r"the target equals the origin"),
+    ("reference-line-n-points-bool", lambda d, env: recordings.reference_line([0.0, 0.3, 0.0], n_points=True),
+     EncodingError, r"n_points must be an integer >= 2, got True"),
+    ("pattern-bools", lambda d, env: recordings.pattern_to_string([True] * 9), EncodingError,
+     r"pattern must hold the numbers 0 and 1, got bool values"),
+    ("pattern-string-digit-2", lambda d, env: recordings.string_to_pattern("102010101"), EncodingError,
+     r"pattern '102010101' must be 9 characters 0/1"),
+    # --- data/raw -----------------------------------------------------------------------------------
+    ("raw-stem-with-folder", lambda d, env: recordings.raw_recording("../fig4_T1"), InputError,
+     r"recording stem must be a file name without folders.*'\.\./fig4_T1'"),
+    ("raw-recording-empty-data-folder", _empty_data(lambda: recordings.raw_recording("fig4_T1")), RecordingError,
+     r"raw/fig4_T1\.json: not found — CPNET_LAB_DATA=.* names a data folder without it"),
+    ("raw-notice-empty-data-folder", _empty_data(recordings.raw_notice), RecordingError,
+     r"raw/README\.md: not found — CPNET_LAB_DATA="),
+]
+
+
+def _bytes(folder: Path, name: str, content: bytes) -> Path:
+    path = folder / name
+    path.write_bytes(content)
+    return path
+
+
+def _tracked(folder: Path, word: str) -> Path:
+    lines = (DATA / "reach_xyz.csv").read_text().splitlines()
+    rows = [lines[0] + ",tracked"] + [line + (f",{word}" if k == 0 else ",1") for k, line in enumerate(lines[1:])]
+    return _file(folder, f"tracked_{word}.csv", "\n".join(rows) + "\n")
+
+
+@pytest.fixture
+def time_limit():
+    """Fail a case that runs longer than LIMIT_S (SIGALRM; the tests run in the main thread)."""
+    def expired(signum, frame):
+        raise TimeoutError(f"bad-input case ran longer than {LIMIT_S} s")
+
+    previous = signal.signal(signal.SIGALRM, expired)
+    signal.alarm(LIMIT_S)
+    yield
+    signal.alarm(0)
+    signal.signal(signal.SIGALRM, previous)
+
+
+@pytest.mark.parametrize("call, error, message", [pytest.param(*case[1:], id=case[0]) for case in CASES])
+def test_bad_input_raises_a_named_cpnet_lab_error(call, error, message, tmp_path, monkeypatch, time_limit):
+    with pytest.raises(error, match=message) as caught:
+        call(tmp_path, monkeypatch)
+    assert isinstance(caught.value, CpnetLabError)
+
+
+def test_the_catalogue_is_large_and_its_ids_unique():
+    ids = [case[0] for case in CASES]
+    assert len(ids) >= 25 and len(set(ids)) == len(ids)
