@@ -63,13 +63,19 @@ def check_path(path, what: str = "recording") -> Path:
     return Path(path)
 
 
+def _unit(table: dict, unit, kind: str, source) -> float:
+    if not isinstance(unit, str) or unit not in table:
+        raise InputError(f"{source}: unknown {kind} unit {unit!r}; choose one of {tuple(table)}")
+    return table[unit]
+
+
 def length_scale(units, source) -> float:
-    """Metres per unit of ``units``; an unknown unit is an InputError naming ``source``.
+    """Metres per unit of ``units`` (a key of :data:`LENGTH_UNITS`); another value is an InputError naming ``source``.
 
     Parameters
     ----------
     units : str
-        A key of :data:`LENGTH_UNITS`.
+        ``"m"``, ``"cm"`` or ``"mm"``.
     source : str
         File name for the message.
 
@@ -77,18 +83,16 @@ def length_scale(units, source) -> float:
     -------
     float
     """
-    if not isinstance(units, str) or units not in LENGTH_UNITS:
-        raise InputError(f"{source}: unknown length unit {units!r}; choose one of {tuple(LENGTH_UNITS)}")
-    return LENGTH_UNITS[units]
+    return _unit(LENGTH_UNITS, units, "length", source)
 
 
 def time_scale(unit, source) -> float:
-    """Seconds per unit of ``unit``; an unknown unit is an InputError naming ``source``.
+    """Seconds per unit of ``unit`` (a key of :data:`TIME_UNITS`); another value is an InputError naming ``source``.
 
     Parameters
     ----------
     unit : str
-        A key of :data:`TIME_UNITS`.
+        ``"s"``, ``"ms"``, ``"us"``, ``"usec"`` or ``"100ns"``.
     source : str
         File name for the message.
 
@@ -96,9 +100,7 @@ def time_scale(unit, source) -> float:
     -------
     float
     """
-    if not isinstance(unit, str) or unit not in TIME_UNITS:
-        raise InputError(f"{source}: unknown time unit {unit!r}; choose one of {tuple(TIME_UNITS)}")
-    return TIME_UNITS[unit]
+    return _unit(TIME_UNITS, unit, "time", source)
 
 
 def read_text(path) -> str:
