@@ -206,3 +206,20 @@ def test_table1_codes_joins_the_bits_of_both_tables():
         encoding.table1_codes(table, printed=table.iloc[:3])
     with pytest.raises(EncodingError, match=r"lacks column\(s\) \['P9'\]"):
         encoding.table1_codes(table.drop(columns="P9"))
+
+
+def test_chain_defaults_are_the_steps_defaults():
+    """process_frame repeats the steps' defaults in its signature; they (and the errata quoting them) agree."""
+    import inspect
+
+    from cpnet_lab.recordings import filtering, segmentation
+
+    chain = inspect.signature(preprocessing.process_frame).parameters
+    steps = {**inspect.signature(segmentation.segment_reach).parameters,
+             **inspect.signature(segmentation.check_gaps).parameters,
+             **inspect.signature(segmentation.rest_pose).parameters,
+             "radius": inspect.signature(filtering.apply_filter).parameters["radius"]}
+    shared = [name for name in chain if name in steps and name not in ("frames", "segment")]
+    assert len(shared) >= 7
+    for name in shared:
+        assert chain[name].default == steps[name].default, name

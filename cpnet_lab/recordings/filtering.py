@@ -17,6 +17,8 @@ per frame), return a new array of the same shape and never modify their input.
 
 from __future__ import annotations
 
+import inspect
+
 import numpy as np
 from scipy import ndimage
 
@@ -166,6 +168,8 @@ def apply_filter(positions, method: str = "mean", radius: int = 3) -> np.ndarray
 
 # --- errata --------------------------------------------------------------------------------------
 
+_RADIUS = inspect.signature(apply_filter).parameters["radius"].default
+
 ERRATA = (
     Erratum(
         key="filtering-eq6-mean-vs-median",
@@ -185,7 +189,8 @@ ERRATA = (
         paper="Omega is 'the point g(x, y)'s neighbourhood of fixed radius'; f(i, j) are 'the "
               "coordinates of other points in this neighbourhood' (image notation).",
         ours="For a time series the neighbourhood is the 2r+1 consecutive tracked frames centred on "
-             "the frame (radius r in frames, default 3 ≈ 0.1 s each side at 30 Hz), the centre frame "
+             f"the frame (radius r in frames, default {_RADIUS} ≈ {_RADIUS / 30:.1f} s each side at 30 Hz), "
+             "the centre frame "
              "included, shrunk at the two ends so num(f) counts the frames present. Filtering is "
              "applied per coordinate.",
         why="The formula is written for images; the frame index is the sequence's analogue of the "

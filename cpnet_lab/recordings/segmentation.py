@@ -22,6 +22,7 @@ Examples
 
 from __future__ import annotations
 
+import inspect
 from dataclasses import dataclass
 
 import numpy as np
@@ -294,6 +295,17 @@ def relative_to_rest(positions, d0) -> np.ndarray:
 
 # --- errata ----------------------------------------------------------------------------------------
 
+
+def _default(function, name: str):
+    """The default of ``function``'s parameter ``name`` (errata quote the defaults, never retype them)."""
+    return inspect.signature(function).parameters[name].default
+
+
+_GAP = _default(check_gaps, "max_gap_s")
+_REST = _default(rest_pose, "rest_window_s")
+_SPEED = {name: _default(segment_reach, name)
+          for name in ("speed_threshold", "speed_fraction", "min_moving_frames", "smoothing_radius")}
+
 ERRATA = (
     Erratum(
         key="recording-alg1-untracked",
@@ -302,7 +314,7 @@ ERRATA = (
         paper="'retrieve the framework and checks whether skeletons are tracked … Else continue'.",
         ours="Frames without the chosen body, or with the wrist not tracked (Kinect v2 state "
              "NotTracked, and Inferred unless accept_inferred=True), are dropped and counted. The "
-             "remaining frames keep their own timestamps; a gap longer than max_gap_s (0.3 s) inside "
+             f"remaining frames keep their own timestamps; a gap longer than max_gap_s ({_GAP} s) inside "
              "the reach is an error rather than something to interpolate over.",
         why="'continue' skips the frame; interpolating across a long gap would invent a path.",
     ),
@@ -313,7 +325,7 @@ ERRATA = (
         paper="'When the model arm falls naturally, the coordinate of right hand … is D0'; the "
               "trajectory is D0, d1 = D1 − D0, …, with D0 := (0, 0, 0).",
         ours="D0 = component-wise median of the tracked wrist positions during the rest before the "
-             "reach (the last rest_window_s = 0.5 s before the detected start), or a user-given d0. "
+             f"reach (the last rest_window_s = {_REST} s before the detected start), or a user-given d0. "
              "Row 0 of the 11-point trajectory is D0 itself, i.e. exactly (0, 0, 0).",
         why="The paper does not say how D0 was measured. The protocol starts every reach at rest "
             "with the arm hanging, so the rest frames are the measurement; the median resists the "
@@ -325,9 +337,11 @@ ERRATA = (
               "zero velocity'",
         kind="reconstruction",
         paper="No rule for where a reach starts and ends in the stream.",
-        ours="Wrist speed from central differences of the mean-filtered positions (smoothing radius "
-             "7 frames); threshold = max(speed_threshold 0.05 m/s, speed_fraction 0.05 × peak speed). "
-             "Start = first frame of the first run of ≥ min_moving_frames (5) frames above the "
+        ours=f"Wrist speed from central differences of the mean-filtered positions (smoothing radius "
+             f"{_SPEED['smoothing_radius']} frames); threshold = max(speed_threshold "
+             f"{_SPEED['speed_threshold']} m/s, speed_fraction {_SPEED['speed_fraction']} × peak speed). "
+             f"Start = first frame of the first run of ≥ min_moving_frames ({_SPEED['min_moving_frames']}) "
+             "frames above the "
              "threshold, end = last frame of the last such run; the target (row 10) is the filtered "
              "wrist at the end frame.",
         why="A speed threshold realises the protocol's zero-velocity start and end; both thresholds "
