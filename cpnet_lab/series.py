@@ -30,17 +30,16 @@ PAPER_FIGURES = {
     "fig7_optimal_trajectory": "Fig. 7  Optimal trajectory based on CP-nets",
 }
 
-#: The recording formats the series reads: (format key of ``recording.read_recording``, reader
-#: function in :mod:`cpnet_lab.recordings.readers`, what the file holds).
-RECORDING_FORMATS = (
-    ("azure_json", "read_azure_json",
-     "Azure Kinect Body Tracking JSON from Microsoft's offline_processor sample: frames[].timestamp_usec, "
-     "bodies[].joint_positions (mm, depth-camera frame), joint_names; default joint WRIST_RIGHT"),
-    ("kinect_v2_csv", "read_kinect_v2_csv",
-     "Kinect v2 joint CSV, one row per frame and joint: JointType (WristRight = 10), TrackingState, "
-     "camera-space X, Y, Z (m)"),
-    ("xyz_csv", "read_xyz_csv", "plain CSV with columns t, x, y, z, already in the paper's Kinect frame"),
-)
+#: What a file of each recording format holds, by the ``format=`` key of
+#: :func:`cpnet_lab.recordings.read_recording` (its readers are ``cpnet_lab.recordings.FORMATS``).
+RECORDING_FORMATS = {
+    "azure_json": "Azure Kinect Body Tracking JSON from Microsoft's offline_processor sample: "
+                  "frames[].timestamp_usec, bodies[].joint_positions (mm, depth-camera frame), joint_names; "
+                  "default joint WRIST_RIGHT",
+    "kinect_v2_csv": "Kinect v2 joint CSV, one row per frame and joint: JointType (WristRight = 10), "
+                     "TrackingState, camera-space X, Y, Z (m)",
+    "xyz_csv": "plain CSV with columns t, x, y, z, already in the paper's Kinect frame",
+}
 
 _RUN_TIME = re.compile(r"run\s*time\s*(?:is\s*)?[:\-–]?\s*(.*?\d.*?)(?:\.\s|\.$|$)", re.IGNORECASE)
 
@@ -158,7 +157,7 @@ def recording_formats():
     -------
     pandas.DataFrame
         Columns ``format`` (the ``format=`` key of
-        :func:`cpnet_lab.recordings.readers.read_recording`), ``reader``, ``holds`` and
+        :func:`cpnet_lab.recordings.read_recording`), ``reader``, ``holds`` and
         ``options`` (the reader's keyword arguments and their defaults, read
         from the function itself).
     """
@@ -166,12 +165,12 @@ def recording_formats():
 
     import pandas as pd
 
-    from cpnet_lab.recordings import readers as recording
+    from cpnet_lab.recordings import FORMATS
 
     rows = []
-    for key, name, holds in RECORDING_FORMATS:
-        reader = getattr(recording, name)
+    for key, reader in FORMATS.items():
         options = [f"{p.name}={p.default!r}" for p in inspect.signature(reader).parameters.values()
                    if p.default is not inspect.Parameter.empty]
-        rows.append({"format": key, "reader": f"recording.{name}", "holds": holds, "options": ", ".join(options)})
+        rows.append({"format": key, "reader": f"recordings.{reader.__name__}",
+                     "holds": RECORDING_FORMATS.get(key, ""), "options": ", ".join(options)})
     return pd.DataFrame(rows, columns=["format", "reader", "holds", "options"])

@@ -57,3 +57,9 @@ def test_recording_formats_name_real_readers():
     assert table["format"].tolist() == ["azure_json", "kinect_v2_csv", "xyz_csv"]
     assert "joint='WRIST_RIGHT'" in table.loc[0, "options"]
     assert "units='m'" in table.loc[2, "options"]
+    assert set(series.RECORDING_FORMATS) == set(table["format"])
+    assert table["holds"].str.len().min() > 20
+    from cpnet_lab import recordings
+
+    for name in table["reader"]:
+        assert callable(getattr(recordings, name.split(".")[1]))

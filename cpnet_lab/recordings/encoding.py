@@ -497,7 +497,7 @@ ERRATA = (
               "trajectories.",
         ours="Both readings are kept and never mixed: track_data_table() builds Table 1 from recordings "
              "and their ranking (the Fig. 4 reading, notebook 03); the printed rows are PAPER_TABLE1 / "
-             "paper_table1(), and dataset.TABLE1_PAIRS holds them as comparisons. The reconstructed "
+             "paper_table1(), and reproduction.dataset.TABLE1_PAIRS holds them as comparisons. The reconstructed "
              "10-trajectory data set contains all five printed outcomes and its ranking satisfies the "
              "three printed pairs and the three Fig. 4 pairs, so Fig. 6 and Table 2 do not depend on "
              "which reading is right.",
