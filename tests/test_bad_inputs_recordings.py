@@ -87,6 +87,11 @@ def _v2_edit(folder: Path, name: str, column: str, value: str) -> Path:
     return _file(folder, name, "\n".join(lines) + "\n")
 
 
+def _v2_lines(folder: Path, name: str, change) -> Path:
+    lines = (DATA / "reach_kinect_v2.csv").read_text().splitlines()
+    return _file(folder, name, "\n".join(change(lines)) + "\n")
+
+
 XYZ = DATA / "reach_xyz.csv"
 AZURE = DATA / "reach_azure.json"
 V2 = DATA / "reach_kinect_v2.csv"
@@ -209,6 +214,10 @@ CASES = [
      RecordingError, r"v2abc\.csv: row 3: column 'X' = 'abc' is not a number"),
     ("v2-time-noon", lambda d, env: recordings.read_recording(_v2_edit(d, "v2noon.csv", "RelativeTime", "noon")),
      RecordingError, r"v2noon\.csv: row 3: time 'noon' is not a number"),
+    ("v2-wrist-row-twice", lambda d, env: recordings.read_recording(_v2_lines(d, "twice.csv", lambda l: l[:3] + [l[2]] + l[3:])),
+     RecordingError, r"twice\.csv: duplicated timestamps: joint 'WristRight' appears twice at RelativeTime = 123\.4567"),
+    ("v2-time-goes-back", lambda d, env: recordings.read_recording(_v2_lines(d, "back.csv", lambda l: [l[0]] + l[4:7] + l[1:4] + l[7:])),
+     RecordingError, r"back\.csv: non-monotonic timestamps in 'RelativeTime': frame 1 at 123\.4567\d+ s after 123\.490"),
     ("v2-joint-none", lambda d, env: recordings.read_kinect_v2_csv(V2, joint=None), InputError,
      r"joint must be a Kinect v2 JointType name .*got None"),
     ("v2-two-xyz-columns", lambda d, env: recordings.read_kinect_v2_csv(V2, xyz_columns=("X", "Y")), InputError,

@@ -74,6 +74,14 @@ def _require(table: pd.DataFrame, columns, source) -> None:
         raise RecordingError(f"{source}: missing column(s) {missing}; found {list(table.columns)}")
 
 
+def _unique_in_order(values: np.ndarray) -> np.ndarray:
+    """Distinct values in order of first appearance (a sorted column needs no hash table)."""
+    steps = np.diff(values)
+    if np.all(steps >= 0):
+        return values[np.concatenate([[True], steps != 0])]
+    return pd.unique(values)
+
+
 def _frame_index(frame_times: np.ndarray, row_times: np.ndarray) -> np.ndarray:
     """Index into the strictly increasing ``frame_times`` of each of ``row_times`` (all present)."""
     return np.searchsorted(frame_times, row_times)
@@ -138,7 +146,7 @@ def read_kinect_v2_csv(path, joint="WristRight", body=None, units: str = "m",
     if not np.all(np.isfinite(times_all)):
         k = int(np.argmax(~np.isfinite(times_all)))
         raise RecordingError(f"{path}: row {k + 2}: time {table[time_column].iloc[k]!r} is not a number")
-    frame_times = pd.unique(times_all)
+    frame_times = _unique_in_order(times_all)
     rows = table[joint_values.to_numpy() == joint_id]
     if rows.empty:
         raise RecordingError(f"{path}: no rows for joint {joint!r} (JointType {joint_id}) in column "
@@ -153,7 +161,8 @@ def read_kinect_v2_csv(path, joint="WristRight", body=None, units: str = "m",
                            "a Kinect v2 TrackingState (0/1/2 or NotTracked/Inferred/Tracked)")
     good = states >= (1 if accept_inferred else 2)
     row_times = times_all[rows.index.to_numpy()]
-    duplicated = pd.Series(row_times).duplicated().to_numpy()
+    duplicated = (np.zeros(len(row_times), dtype=bool) if np.all(np.diff(row_times) > 0)
+                  else pd.Series(row_times).duplicated().to_numpy())
     if np.any(duplicated):
         raise RecordingError(f"{path}: duplicated timestamps: joint {joint!r} appears twice at "
                              f"{time_column} = {row_times[np.argmax(duplicated)]:.6f} s")

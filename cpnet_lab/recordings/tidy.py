@@ -127,7 +127,7 @@ def read_text(path) -> str:
                              "recording file?") from None
     except OSError as exc:
         raise RecordingError(f"{path}: cannot be read ({exc.strerror or exc})") from None
-    if not text.strip():
+    if not text or text.isspace():
         raise RecordingError(f"{path}: the file is empty")
     return text
 
@@ -147,7 +147,7 @@ def read_csv_table(path) -> pd.DataFrame:
     """
     text = read_text(path)
     try:
-        return pd.read_csv(io.StringIO(text))
+        return pd.read_csv(io.BytesIO(text.encode("utf-8")))      # bytes: no UCS-4 copy of the text
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError, ValueError) as exc:
         raise RecordingError(f"{path}: not a readable CSV ({exc})") from None
 
@@ -230,7 +230,7 @@ def _check_times(times_s: np.ndarray, source) -> None:
 
 def _check_magnitudes(seen: np.ndarray, source, units) -> None:
     largest = float(np.max(np.abs(seen)))
-    distance = float(np.median(np.linalg.norm(seen, axis=1)))
+    distance = float(np.median(np.sqrt(np.einsum("ij,ij->i", seen, seen))))
     if largest > MAX_PLAUSIBLE_M:
         raise RecordingError(
             f"{source}: wrist coordinates up to {largest:.1f} m read as {units!r} are implausible "
