@@ -170,3 +170,55 @@ def test_blank_or_unknown_tracked_cells_are_refused(tmp_path):
                                                          for k, line in enumerate(lines[1:])]) + "\n")
     with pytest.raises(RecordingError, match=r"row 5: 'tracked' = 'yes'"):
         recording.read_xyz_csv(yes, tracked_column="tracked")
+
+
+def _outcome(parse, text):
+    try:
+        return "ok", parse(text)
+    except json.JSONDecodeError as exc:
+        return "error", exc.msg, exc.pos
+
+
+def _streamed(text):
+    from cpnet_lab.recordings import jsonstream
+
+    frames = []
+    document, streamed = jsonstream.parse_streaming(text, "frames", lambda k, v: frames.append(v),
+                                                    on_start=frames.clear)
+    if streamed:
+        document["frames"] = frames
+    return document
+
+
+def test_streaming_parser_agrees_with_json_loads_on_cut_and_mutated_documents():
+    text = (DATA / "reach_azure.json").read_text()
+    rng = make_rng(11)
+    cuts = sorted(set(rng.integers(0, len(text), 150).tolist()) | {0, 1, 2, len(text) - 1, len(text)})
+    cases = [text[:cut] for cut in cuts]
+    for position in rng.integers(0, len(text), 150):
+        cases.append(text[:position] + str(rng.choice(list(',:[]{}" 0x'))) + text[position + 1:])
+    cases += ['{"frames": [1, 2], "frames": [3]}', '{"frames": [1], "frames": 5}', "{}", "[]", " 7 ",
+              '{"a": 1,}', '{"frames": [1,]}', '{"frames" 1}', '{"frames": []} x']
+    for case in cases:
+        assert _outcome(_streamed, case) == _outcome(json.loads, case), case[:80]
+
+
+def test_azure_reader_follows_the_files_joint_names_wherever_they_stand(tmp_path):
+    document = json.loads((DATA / "reach_azure.json").read_text())
+    names = document.pop("joint_names")
+    reordered = names[::-1]
+    for frame in document["frames"]:
+        for body in frame["bodies"]:
+            body["joint_positions"] = body["joint_positions"][::-1]
+    frames = document.pop("frames")
+    path = tmp_path / "frames_first.json"
+    path.write_text(json.dumps({"frames": frames, "joint_names": reordered, **document}))
+    expected = recording.read_azure_json(DATA / "reach_azure.json")
+    got = recording.read_azure_json(path)
+    assert np.allclose(got[["t", "x", "y", "z"]], expected[["t", "x", "y", "z"]], equal_nan=True)
+    assert got["tracked"].equals(expected["tracked"])
+    hidden = tmp_path / "names_in_a_string.json"          # the guess finds a decoy; the parsed names win
+    hidden.write_text(json.dumps({"note": '"joint_names": ["WRIST_RIGHT"]', "frames": frames,
+                                  "joint_names": reordered}))
+    assert np.allclose(recording.read_azure_json(hidden)[["x", "y", "z"]], expected[["x", "y", "z"]],
+                       equal_nan=True)
