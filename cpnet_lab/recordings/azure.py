@@ -19,7 +19,7 @@ import pandas as pd
 
 from cpnet_lab.errors import InputError, RecordingError
 from cpnet_lab.recordings.jsonstream import JSONLimitError, parse_streaming
-from cpnet_lab.recordings.tidy import finish, length_scale, read_text
+from cpnet_lab.recordings.tidy import finish, length_scale, read_text, shown
 
 __all__ = ["AZURE_JOINT_NAMES", "AZURE_TO_KINECT", "read_azure_json", "read_azure_document", "arm_frames"]
 
@@ -37,12 +37,6 @@ AZURE_TO_KINECT = np.diag([-1.0, -1.0, 1.0])
 
 
 _JOINT_NAMES_KEY = re.compile(r'"joint_names"\s*:\s*')
-
-
-def _shown(value, limit: int = 120) -> str:
-    """``repr(value)``, cut to ``limit`` characters (a hostile file can hold huge values)."""
-    text = repr(value)
-    return text if len(text) <= limit else text[:limit] + f"… ({len(text)} characters)"
 
 
 def _is_number(value) -> bool:
@@ -69,20 +63,20 @@ class _Frames:
         except (KeyError, TypeError, IndexError, AttributeError) as exc:
             raise RecordingError(f"{source}: frame {k} has no valid 'timestamp_usec' ({exc!r})") from None
         if not _is_number(stamp):
-            raise RecordingError(f"{source}: frame {k}: 'timestamp_usec' must be a number, got {_shown(stamp)}")
+            raise RecordingError(f"{source}: frame {k}: 'timestamp_usec' must be a number, got {shown(stamp)}")
         try:
             self.times.append(float(stamp) * 1e-6)
         except OverflowError:
             raise RecordingError(f"{source}: frame {k}: 'timestamp_usec' {stamp} is too large") from None
         if not isinstance(bodies, list):
             raise RecordingError(f"{source}: frame {k}: 'bodies' must be a list of bodies, got "
-                                 f"{type(bodies).__name__} {_shown(bodies)}")
+                                 f"{type(bodies).__name__} {shown(bodies)}")
         chosen = None
         for b, candidate in enumerate(bodies):
             if not isinstance(candidate, dict):
                 raise RecordingError(f"{source}: frame {k}: bodies[{b}] must be an object with "
                                      f"'body_id' and 'joint_positions', got {type(candidate).__name__} "
-                                     f"{_shown(candidate)}")
+                                     f"{shown(candidate)}")
             if chosen is None and (self.followed is None or candidate.get("body_id") == self.followed):
                 chosen = candidate
         if chosen is not None and self.followed is None:
@@ -101,14 +95,14 @@ class _Frames:
         value = joints[j]
         if not isinstance(value, (list, tuple, np.ndarray)) or not all(_is_number(v) for v in value):
             raise RecordingError(f"{self.source}: frame {k}: joint {joint!r} position "
-                                 f"{_shown(value)} is not three numbers")
+                                 f"{shown(value)} is not three numbers")
         if len(value) != 3:
             raise RecordingError(f"{self.source}: frame {k}: joint {joint!r} position has "
                                  f"{len(value)} values, expected 3")
         try:
             return [float(v) for v in value]
         except OverflowError:
-            raise RecordingError(f"{self.source}: frame {k}: joint {joint!r} position {_shown(value)} is "
+            raise RecordingError(f"{self.source}: frame {k}: joint {joint!r} position {shown(value)} is "
                                  "too large for a float") from None
 
     def collect(self, k: int, entry) -> None:

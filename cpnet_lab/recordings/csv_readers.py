@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 
 from cpnet_lab.errors import InputError, RecordingError
-from cpnet_lab.recordings.tidy import finish, length_scale, numeric_column, read_csv_table, time_scale
+from cpnet_lab.recordings.tidy import finish, length_scale, numeric_column, read_csv_table, shown, time_scale
 
 __all__ = ["KINECT_V2_JOINT_TYPES", "read_kinect_v2_csv", "read_xyz_csv"]
 
@@ -45,8 +45,8 @@ def _coded_column(cells: pd.Series, words: dict, allowed, column: str, source, w
     if np.any(bad):
         k = int(np.argmax(bad))
         value = cells.iloc[k]
-        shown = "blank" if pd.isna(value) else repr(value.item() if hasattr(value, "item") else value)
-        raise RecordingError(f"{source}: row {int(cells.index[k]) + 2}: {column!r} = {shown} is not {wanted}")
+        text = "blank" if pd.isna(value) else shown(value.item() if hasattr(value, "item") else value)
+        raise RecordingError(f"{source}: row {int(cells.index[k]) + 2}: {column!r} = {text} is not {wanted}")
     return numbers
 
 
@@ -145,7 +145,7 @@ def read_kinect_v2_csv(path, joint="WristRight", body=None, units: str = "m",
     times_all = pd.to_numeric(table[time_column], errors="coerce").to_numpy(float) * tscale
     if not np.all(np.isfinite(times_all)):
         k = int(np.argmax(~np.isfinite(times_all)))
-        raise RecordingError(f"{path}: row {k + 2}: time {table[time_column].iloc[k]!r} is not a number")
+        raise RecordingError(f"{path}: row {k + 2}: time {shown(table[time_column].iloc[k])} is not a number")
     frame_times = _unique_in_order(times_all)
     rows = table[joint_values.to_numpy() == joint_id]
     if rows.empty:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import io
 import os
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -23,7 +24,7 @@ import pandas as pd
 from cpnet_lab.errors import InputError, RecordingError
 
 __all__ = ["COLUMNS", "LENGTH_UNITS", "TIME_UNITS", "MAX_PLAUSIBLE_M", "MIN_SENSOR_DISTANCE_M",
-           "check_path", "length_scale", "time_scale", "read_text", "read_csv_table", "numeric_column",
+           "shown", "check_path", "length_scale", "time_scale", "read_text", "read_csv_table", "numeric_column",
            "units_hint", "finish"]
 
 #: Columns of every reader's DataFrame.
@@ -39,6 +40,29 @@ MAX_PLAUSIBLE_M = 12.0
 #: smaller was read in the wrong unit (or is not in camera space).
 MIN_SENSOR_DISTANCE_M = 0.2
 _KINECT_RANGE_M = (0.5, 8.0)
+
+
+def shown(value, limit: int = 120) -> str:
+    """``repr(value)`` for a message, cut to ``limit`` characters (a hostile file can hold huge values).
+
+    Parameters
+    ----------
+    value : object
+        The offending value.
+    limit : int, optional
+        Longest text kept.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> shown("7" * 500, limit=12)
+    "'7777777777… (502 characters)"
+    """
+    text = repr(value)
+    return text if len(text) <= limit else text[:limit - 2] + f"… ({len(text)} characters)"
 
 
 def check_path(path, what: str = "recording") -> Path:
@@ -147,7 +171,12 @@ def read_csv_table(path) -> pd.DataFrame:
     """
     text = read_text(path)
     try:
-        return pd.read_csv(io.BytesIO(text.encode("utf-8")))      # bytes: no UCS-4 copy of the text
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", pd.errors.ParserWarning)
+            # bytes: no UCS-4 copy of the text; index_col=False: extra cells are an error, not an index
+            return pd.read_csv(io.BytesIO(text.encode("utf-8")), index_col=False)
+    except pd.errors.ParserWarning as exc:
+        raise RecordingError(f"{path}: a row has more cells than the header has columns ({exc})") from None
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError, ValueError) as exc:
         raise RecordingError(f"{path}: not a readable CSV ({exc})") from None
 
@@ -179,7 +208,7 @@ def numeric_column(table: pd.DataFrame, column: str, source) -> np.ndarray:
     if np.any(bad):
         k = int(np.argmax(bad))
         raise RecordingError(f"{source}: row {int(table.index[k]) + 2}: column {column!r} = "
-                             f"{cells.iloc[k]!r} is not a number")
+                             f"{shown(cells.iloc[k])} is not a number")
     return values.to_numpy(float)
 
 
