@@ -59,7 +59,7 @@ def shown(value, limit: int = 120) -> str:
     Examples
     --------
     >>> shown("7" * 500, limit=12)
-    "'7777777777… (502 characters)"
+    "'777777777… (502 characters)"
     """
     text = repr(value)
     return text if len(text) <= limit else text[:limit - 2] + f"… ({len(text)} characters)"
