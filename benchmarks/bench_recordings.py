@@ -107,6 +107,7 @@ def main(argv=None) -> int:
     if not (files["xyz_csv"].exists() and files["kinect_v2_csv"].exists()):
         make_csvs(files["xyz_csv"], files["kinect_v2_csv"])
 
+    load_before = os.getloadavg()[0]
     roots = {"this tree": ROOT}
     if args.baseline_root is not None:
         roots["baseline"] = args.baseline_root.resolve()
@@ -131,7 +132,10 @@ def main(argv=None) -> int:
     if "baseline" in roots:
         header += ["baseline s", "baseline MiB", "speed-up", "memory ratio"]
     notes = (f"read_recording in a fresh subprocess, median of {args.repeat}; peak MiB is ru_maxrss of the "
-             "whole process (interpreter, numpy, pandas included). Files generated under build/.")
+             "whole process (interpreter, numpy, pandas included). Files generated under build/. "
+             f"1-minute load average {load_before:.1f} before and {os.getloadavg()[0]:.1f} after (2 cores shared).")
+    if "baseline" in roots:
+        notes += f" Baseline: the reader of {roots['baseline']}, timed in the same run."
     if args.no_append:
         for row in [header, *rows]:
             print(row)

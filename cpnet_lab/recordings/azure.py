@@ -5,8 +5,8 @@ The file holds ``{"joint_names": [...], "frames": [{"timestamp_usec", "bodies": 
 *depth camera* frame (X right, Y down, Z forward); :data:`AZURE_TO_KINECT`
 rotates them by 180° about Z into the paper's frame (X left, Y up, Z forward).
 :func:`read_azure_json` streams the frames (see
-:mod:`cpnet_lab.recordings.jsonstream`), so a 200 MB recording needs memory
-for its text, not for 20 million Python floats.
+:mod:`cpnet_lab.recordings.jsonstream`) and keeps one joint per frame, so a
+long recording needs memory for its text, not for every joint of every frame.
 """
 
 from __future__ import annotations

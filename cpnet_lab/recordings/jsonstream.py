@@ -1,7 +1,8 @@
 """Parse a JSON object whose one large array member is handed over element by element.
 
-A 200 MB Azure Kinect recording parsed whole with :func:`json.loads` becomes
-about 20 million Python floats (1.7 GB).  :func:`parse_streaming` walks the
+An Azure Kinect recording parsed whole with :func:`json.loads` becomes 96
+Python floats per frame, several times the file's size in memory.
+:func:`parse_streaming` walks the
 top-level object itself and decodes each element of the streamed array with
 the standard library's C scanner (:meth:`json.JSONDecoder.raw_decode`), passing
 it to a callback and dropping it, so memory stays at the size of the text.
