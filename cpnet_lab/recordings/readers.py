@@ -19,10 +19,9 @@ frame, with columns
   (:func:`~cpnet_lab.recordings.csv_readers.read_kinect_v2_csv`);
 * a plain CSV ``t,x,y,z`` (:func:`~cpnet_lab.recordings.csv_readers.read_xyz_csv`).
 
-:func:`read_recording` picks the reader.  This module also re-exports the
-readers and the reader-side steps of the chain
-(:mod:`cpnet_lab.recordings.segmentation`), so ``readers.segment_reach`` keeps
-working.  :data:`ARM_FROM_KINECT` is the one rotation from the paper's Kinect
+:func:`read_recording` picks the reader; this module also gathers the readers
+and the reader-side steps of the chain (:mod:`cpnet_lab.recordings.segmentation`)
+in one namespace.  :data:`ARM_FROM_KINECT` is the one rotation from the paper's Kinect
 frame to the shoulder frame of :data:`cpnet_lab.arm.kinematics.HUMAN_ARM` for a
 subject facing the sensor.  No input file is ever modified.
 """
