@@ -57,8 +57,20 @@ def as_float_array(value, name: str, shape=None, error=InputError) -> np.ndarray
     if isinstance(value, (str, bytes)):
         raise error(f"{name} must be {wanted}, got the string {value!r}")
     try:
-        array = np.array(value, dtype=float)
+        raw = np.asarray(value)
+        if raw.dtype.kind == "O" and any(v is None or isinstance(v, (bool, np.bool_, str, bytes))
+                                         for v in raw.flat):
+            bad = next(v for v in raw.flat if v is None or isinstance(v, (bool, np.bool_, str, bytes)))
+            raise error(f"{name} must be {wanted}, got {type(value).__name__} holding {bad!r} (not converted)")
+        if raw.dtype.kind in "bUS":
+            kind = "booleans" if raw.dtype.kind == "b" else "strings"
+            shown = repr(raw.tolist())
+            raise error(f"{name} must be {wanted}, got {kind} {shown[:80]}{'…' if len(shown) > 80 else ''} "
+                        "(not converted)")
+        array = np.array(raw, dtype=float)
     except (TypeError, ValueError) as exc:
+        if isinstance(exc, InputError):
+            raise
         raise error(f"{name} must be {wanted}, got {type(value).__name__} "
                     f"that NumPy cannot convert to float ({exc})") from exc
     if shapes and not any(len(s) == array.ndim and all(e is None or e == a for e, a in zip(s, array.shape))

@@ -252,6 +252,9 @@ CASES = [
     ("rest-window-zero", _chain(rest_window_s=0), InputError, r"rest_window_s \(s\) must be > 0, got 0"),
     ("max-gap-string", _chain(max_gap_s="0.3"), InputError, r"max_gap_s \(s\) must be a real number, got '0\.3'"),
     ("d0-string", _chain(d0="origin"), InputError, r"d0 \(rest position .*\) must be .* the string 'origin'"),
+    ("d0-booleans", _chain(d0=[True, False, True]), InputError,
+     r"d0 \(rest position .*\) must be .* got booleans \[True, False, True\] \(not converted\)"),
+    ("d0-holding-none", _chain(d0=[0.0, None, 2.5]), InputError, r"d0 \(rest position .*\) .* holding None"),
     ("d0-two-values", _chain(d0=[0.0, 0.0]), InputError, r"d0 \(rest position .*\) must have shape \(3,\), got shape \(2,\)"),
     ("min-target-distance-nan", _chain(min_target_distance=float("nan")), InputError,
      r"min_target_distance \(m\) must be a finite real number, got nan"),
@@ -285,6 +288,8 @@ CASES = [
      r"unknown resampling method 'space'"),
     # --- encoding -----------------------------------------------------------------------------------
     ("encode-string", lambda d, env: recordings.encode("abc"), EncodingError, r"the string 'abc'"),
+    ("encode-digit-strings", lambda d, env: recordings.encode(np.full((11, 3), "0.1")), EncodingError,
+     r"got strings \[\['0\.1'"),
     ("encode-nan", lambda d, env: recordings.encode(np.full((11, 3), np.nan)), EncodingError,
      r"trajectory: trajectory contains NaN or inf"),
     ("encode-origin-tolerance-string", lambda d, env: recordings.check_trajectory(GOOD, origin_tolerance="0.02"),
