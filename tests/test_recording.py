@@ -222,3 +222,14 @@ def test_azure_reader_follows_the_files_joint_names_wherever_they_stand(tmp_path
                                   "joint_names": reordered}))
     assert np.allclose(recording.read_azure_json(hidden)[["x", "y", "z"]], expected[["x", "y", "z"]],
                        equal_nan=True)
+
+
+@pytest.mark.parametrize("name", ["reach_xyz.csv", "reach_kinect_v2.csv", "reach_azure.json"])
+def test_a_byte_order_mark_and_windows_line_ends_change_nothing(name, tmp_path):
+    text = (DATA / name).read_text()
+    path = tmp_path / name
+    path.write_bytes(b"\xef\xbb\xbf" + text.replace("\n", "\r\n").encode())
+    expected, got = recording.read_recording(DATA / name), recording.read_recording(path)
+    assert np.array_equal(got[["t", "x", "y", "z"]].to_numpy(), expected[["t", "x", "y", "z"]].to_numpy(),
+                          equal_nan=True)
+    assert got["tracked"].equals(expected["tracked"])

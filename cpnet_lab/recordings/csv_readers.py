@@ -84,6 +84,8 @@ def _unique_in_order(values: np.ndarray) -> np.ndarray:
 
 def _frame_index(frame_times: np.ndarray, row_times: np.ndarray) -> np.ndarray:
     """Index into the strictly increasing ``frame_times`` of each of ``row_times`` (all present)."""
+    if len(row_times) == len(frame_times):          # the joint has a row in every frame
+        return np.arange(len(frame_times))
     return np.searchsorted(frame_times, row_times)
 
 

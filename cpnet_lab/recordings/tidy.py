@@ -13,6 +13,7 @@ them plausible.
 
 from __future__ import annotations
 
+import codecs
 import io
 import os
 import warnings
@@ -127,6 +128,27 @@ def time_scale(unit, source) -> float:
     return _unit(TIME_UNITS, unit, "time", source)
 
 
+def _read_checked(path) -> tuple[bytes, str]:
+    """The file's bytes and its text (UTF-8, a BOM dropped), refusing missing, binary and empty files."""
+    path = check_path(path)
+    if path.is_dir():
+        raise RecordingError(f"{path}: is a directory, not a recording file")
+    if not path.is_file():
+        raise RecordingError(f"{path}: no such recording file")
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise RecordingError(f"{path}: cannot be read ({exc.strerror or exc})") from None
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise RecordingError(f"{path}: not UTF-8 text (byte {exc.start}: {exc.reason}); is this a "
+                             "recording file?") from None
+    if not text or text.isspace():
+        raise RecordingError(f"{path}: the file is empty")
+    return data, text
+
+
 def read_text(path) -> str:
     """The whole file as text (UTF-8, a BOM dropped); a missing, binary or empty file is a RecordingError.
 
@@ -139,21 +161,7 @@ def read_text(path) -> str:
     -------
     str
     """
-    path = check_path(path)
-    if path.is_dir():
-        raise RecordingError(f"{path}: is a directory, not a recording file")
-    if not path.is_file():
-        raise RecordingError(f"{path}: no such recording file")
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise RecordingError(f"{path}: not UTF-8 text (byte {exc.start}: {exc.reason}); is this a "
-                             "recording file?") from None
-    except OSError as exc:
-        raise RecordingError(f"{path}: cannot be read ({exc.strerror or exc})") from None
-    if not text or text.isspace():
-        raise RecordingError(f"{path}: the file is empty")
-    return text
+    return _read_checked(path)[1]
 
 
 def read_csv_table(path) -> pd.DataFrame:
@@ -169,12 +177,14 @@ def read_csv_table(path) -> pd.DataFrame:
     pandas.DataFrame
         The cells as pandas parses them (numbers where a column is numeric).
     """
-    text = read_text(path)
+    data, text = _read_checked(path)
+    del text
+    body = memoryview(data)[len(codecs.BOM_UTF8):] if data.startswith(codecs.BOM_UTF8) else data
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error", pd.errors.ParserWarning)
-            # bytes: no UCS-4 copy of the text; index_col=False: extra cells are an error, not an index
-            return pd.read_csv(io.BytesIO(text.encode("utf-8")), index_col=False)
+            # index_col=False: extra cells in a row are an error, not an index column
+            return pd.read_csv(io.BytesIO(body), index_col=False)
     except pd.errors.ParserWarning as exc:
         raise RecordingError(f"{path}: a row has more cells than the header has columns ({exc})") from None
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError, ValueError) as exc:
