@@ -100,6 +100,14 @@ TIMES = np.arange(20) / 30.0
 POINTS = np.zeros((20, 3))
 
 
+DEEP = "[" * 100_000 + "]" * 100_000                     # JSON nested 100,000 levels deep
+
+
+def _reading(name: str, text: str):
+    """A case that writes ``text`` to ``name`` and reads it with read_recording."""
+    return lambda d, env: recordings.read_recording(_file(d, name, text))
+
+
 def _chain(**options):
     return lambda d, env: recordings.load_trajectory(XYZ, **options)
 
@@ -131,31 +139,20 @@ CASES = [
     ("binary-file", lambda d, env: recordings.read_recording(_bytes(d, "blob.csv", b"\xff\xfe\x00\x81" * 50)),
      RecordingError, r"blob\.csv: not UTF-8 text"),
     # --- Azure JSON: hostile structure (hang / recursion class) -------------------------------------
-    ("json-nested-100000-in-frames",
-     lambda d, env: recordings.read_recording(_file(d, "deep.json", '{"frames": [' + "[" * 100_000 +
-                                                                   "]" * 100_000 + "]}")),
-     RecordingError, r"deep\.json: the JSON cannot be read: nested more deeply"),
-    ("json-nested-100000-top-level",
-     lambda d, env: recordings.read_recording(_file(d, "deep_top.json", "[" * 100_000 + "]" * 100_000)),
-     RecordingError, r"deep_top\.json: .*nested more deeply"),
+    ("json-nested-100000-in-frames", _reading("deep.json", '{"frames": [' + DEEP + "]}"), RecordingError, r"deep\.json: the JSON cannot be read: nested more deeply"),
+    ("json-nested-100000-top-level", _reading("deep_top.json", DEEP), RecordingError, r"deep_top\.json: .*nested more deeply"),
     ("json-nested-100000-in-joint-names",
-     lambda d, env: recordings.read_recording(_file(d, "deep_names.json", '{"joint_names": ' + "[" * 100_000 +
-                                                    "]" * 100_000 + ', "frames": []}')),
-     RecordingError, r"deep_names\.json: .*nested more deeply"),
+     _reading("deep_names.json", '{"joint_names": ' + DEEP + ', "frames": []}'), RecordingError, r"deep_names\.json: .*nested more deeply"),
     ("json-5000-digit-integer",
-     lambda d, env: recordings.read_recording(_file(d, "digits.json", '{"frames": [{"timestamp_usec": ' +
-                                                    "7" * 5000 + ', "bodies": []}]}')),
-     RecordingError, r"digits\.json: the JSON cannot be read: .*5000 digits"),
+     _reading("digits.json", '{"frames": [{"timestamp_usec": ' + "7" * 5000 + ', "bodies": []}]}'), RecordingError, r"digits\.json: the JSON cannot be read: .*5000 digits"),
     ("json-truncated", lambda d, env: recordings.read_recording(DATA / "truncated_azure.json"), RecordingError,
      r"truncated_azure\.json: not valid JSON"),
-    ("json-top-level-list", lambda d, env: recordings.read_recording(_file(d, "list.json", "[1, 2]")),
+    ("json-top-level-list", _reading("list.json", "[1, 2]"),
      RecordingError, r"list\.json: not an Azure Kinect body-tracking document"),
-    ("json-frames-object", lambda d, env: recordings.read_recording(_file(d, "obj.json", '{"frames": {}}')),
+    ("json-frames-object", _reading("obj.json", '{"frames": {}}'),
      RecordingError, r"obj\.json: 'frames' must be a list"),
     ("json-infinite-timestamp",
-     lambda d, env: recordings.read_recording(_file(d, "inf.json", '{"frames": [{"timestamp_usec": 1e400, '
-                                                                  '"bodies": []}]}')),
-     RecordingError, r"inf\.json: timestamp of frame 0 is not a finite number \(inf\)"),
+     _reading("inf.json", '{"frames": [{"timestamp_usec": 1e400, "bodies": []}]}'), RecordingError, r"inf\.json: timestamp of frame 0 is not a finite number \(inf\)"),
     # --- Azure JSON: wrong values -------------------------------------------------------------------
     ("json-time-noon", lambda d, env: recordings.read_recording(_azure(d, "noon.json", _set_first("timestamp_usec", "noon"))),
      RecordingError, r"noon\.json: frame 0: 'timestamp_usec' must be a number, got 'noon'"),
@@ -204,10 +201,10 @@ CASES = [
      RecordingError, r"millimetres_xyz\.csv: .*are these millimetres read as metres\? Pass units='mm'"),
     ("xyz-5000-digit-time", lambda d, env: recordings.read_recording(_xyz_row(d, "digits.csv", 0, 0, "7" * 5000)),
      RecordingError, r"digits\.csv: row 2: column 't' = '7777.*… \(5002 characters\) is not a number"),
-    ("xyz-extra-cells-first-row", lambda d, env: recordings.read_recording(_file(d, "ragged.csv", "t,x,y,z\n0,1,2,3,4,5\n")),
+    ("xyz-extra-cells-first-row", _reading("ragged.csv", "t,x,y,z\n0,1,2,3,4,5\n"),
      RecordingError, r"ragged\.csv: a row has more cells than the header has columns"),
     ("xyz-extra-cells-later-row",
-     lambda d, env: recordings.read_recording(_file(d, "ragged2.csv", "t,x,y,z\n0,1,2,3\n1,2,3,4,5\n")),
+     _reading("ragged2.csv", "t,x,y,z\n0,1,2,3\n1,2,3,4,5\n"),
      RecordingError, r"ragged2\.csv: not a readable CSV .*Expected 4 fields in line 3, saw 5"),
     ("xyz-time-unit-unknown", lambda d, env: recordings.read_xyz_csv(XYZ, time_unit="hours"), InputError,
      r"reach_xyz\.csv: unknown time unit 'hours'"),
