@@ -89,25 +89,37 @@ def test_azure_body_selection(tmp_path):
         recording.read_azure_json(path, body="tallest")
 
 
-def test_neighbourhood_smoothing_is_the_eq6_mean():
+def test_segmentation_smooths_with_the_eq6_mean():
+    from cpnet_lab.recordings import segmentation
+
+    t = np.arange(40) / 30
     positions = make_rng(4).normal(size=(40, 3))
     for radius in (0, 1, 7, 60):
-        assert recording._neighbourhood_mean(positions, radius) == pytest.approx(
-            filtering.mean_filter(positions, radius), abs=1e-12)
+        expected = np.linalg.norm(np.gradient(filtering.mean_filter(positions, radius), t, axis=0), axis=1)
+        assert segmentation.wrist_speed(t, positions, radius) == pytest.approx(expected, abs=1e-12)
 
 
-def test_recording_imports_no_later_pipeline_stage():
+def test_reader_modules_import_no_later_pipeline_stage():
     import ast
     import inspect
 
-    tree = ast.parse(inspect.getsource(recording))
-    imported = {alias.name for node in ast.walk(tree) if isinstance(node, ast.ImportFrom) and node.level
-                for alias in node.names} | {node.module for node in ast.walk(tree)
-                                            if isinstance(node, ast.ImportFrom) and node.level and node.module}
-    later = {"filtering", "resampling", "preprocessing", "encoding", "simulate", "metrics", "planning"}
-    assert not imported & later, imported & later
+    from cpnet_lab.recordings import azure, csv_readers, jsonstream, segmentation, tidy
+
+    later = {"resampling", "preprocessing", "encoding", "simulate", "metrics", "planning"}
+    for module in (recording, azure, csv_readers, jsonstream, tidy, segmentation):
+        tree = ast.parse(inspect.getsource(module))
+        imported = {node.module.rsplit(".", 1)[-1] for node in ast.walk(tree)
+                    if isinstance(node, ast.ImportFrom) and node.module}
+        assert not imported & later, (module.__name__, imported & later)
     for name in ("load_trajectory", "process_recording", "process_frame", "ProcessedReach"):
         assert not hasattr(recording, name)
+
+
+def test_reader_modules_stay_short():
+    from cpnet_lab.recordings import azure, csv_readers, jsonstream, segmentation, tidy
+
+    for module in (recording, azure, csv_readers, jsonstream, tidy, segmentation):
+        assert len(Path(module.__file__).read_text().splitlines()) <= 700, module.__name__
 
 
 def test_arm_from_kinect_is_the_subject_facing_the_sensor():
@@ -158,3 +170,66 @@ def test_blank_or_unknown_tracked_cells_are_refused(tmp_path):
                                                          for k, line in enumerate(lines[1:])]) + "\n")
     with pytest.raises(RecordingError, match=r"row 5: 'tracked' = 'yes'"):
         recording.read_xyz_csv(yes, tracked_column="tracked")
+
+
+def _outcome(parse, text):
+    try:
+        return "ok", parse(text)
+    except json.JSONDecodeError as exc:
+        return "error", exc.msg, exc.pos
+
+
+def _streamed(text):
+    from cpnet_lab.recordings import jsonstream
+
+    frames = []
+    document, streamed = jsonstream.parse_streaming(text, "frames", lambda k, v: frames.append(v),
+                                                    on_start=frames.clear)
+    if streamed:
+        document["frames"] = frames
+    return document
+
+
+def test_streaming_parser_agrees_with_json_loads_on_cut_and_mutated_documents():
+    text = (DATA / "reach_azure.json").read_text()
+    rng = make_rng(11)
+    cuts = sorted(set(rng.integers(0, len(text), 150).tolist()) | {0, 1, 2, len(text) - 1, len(text)})
+    cases = [text[:cut] for cut in cuts]
+    for position in rng.integers(0, len(text), 150):
+        cases.append(text[:position] + str(rng.choice(list(',:[]{}" 0x'))) + text[position + 1:])
+    cases += ['{"frames": [1, 2], "frames": [3]}', '{"frames": [1], "frames": 5}', "{}", "[]", " 7 ",
+              '{"a": 1,}', '{"frames": [1,]}', '{"frames" 1}', '{"frames": []} x']
+    for case in cases:
+        assert _outcome(_streamed, case) == _outcome(json.loads, case), case[:80]
+
+
+def test_azure_reader_follows_the_files_joint_names_wherever_they_stand(tmp_path):
+    document = json.loads((DATA / "reach_azure.json").read_text())
+    names = document.pop("joint_names")
+    reordered = names[::-1]
+    for frame in document["frames"]:
+        for body in frame["bodies"]:
+            body["joint_positions"] = body["joint_positions"][::-1]
+    frames = document.pop("frames")
+    path = tmp_path / "frames_first.json"
+    path.write_text(json.dumps({"frames": frames, "joint_names": reordered, **document}))
+    expected = recording.read_azure_json(DATA / "reach_azure.json")
+    got = recording.read_azure_json(path)
+    assert np.allclose(got[["t", "x", "y", "z"]], expected[["t", "x", "y", "z"]], equal_nan=True)
+    assert got["tracked"].equals(expected["tracked"])
+    hidden = tmp_path / "names_in_a_string.json"          # the guess finds a decoy; the parsed names win
+    hidden.write_text(json.dumps({"note": '"joint_names": ["WRIST_RIGHT"]', "frames": frames,
+                                  "joint_names": reordered}))
+    assert np.allclose(recording.read_azure_json(hidden)[["x", "y", "z"]], expected[["x", "y", "z"]],
+                       equal_nan=True)
+
+
+@pytest.mark.parametrize("name", ["reach_xyz.csv", "reach_kinect_v2.csv", "reach_azure.json"])
+def test_a_byte_order_mark_and_windows_line_ends_change_nothing(name, tmp_path):
+    text = (DATA / name).read_text()
+    path = tmp_path / name
+    path.write_bytes(b"\xef\xbb\xbf" + text.replace("\n", "\r\n").encode())
+    expected, got = recording.read_recording(DATA / name), recording.read_recording(path)
+    assert np.array_equal(got[["t", "x", "y", "z"]].to_numpy(), expected[["t", "x", "y", "z"]].to_numpy(),
+                          equal_nan=True)
+    assert got["tracked"].equals(expected["tracked"])

@@ -19,7 +19,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from cpnet_lab.errata import Erratum
-from cpnet_lab._checks import as_float_array
+from cpnet_lab._checks import as_count, as_finite, as_float_array
 from cpnet_lab.errors import EncodingError
 
 __all__ = [
@@ -64,42 +64,6 @@ PAPER_TABLE1 = (
     ("O_b", "T_b3", "111100000"),
 )
 
-ERRATA = (
-    Erratum(
-        key="encoding-fig5-rule",
-        where="§2.3, Fig. 5 and the paragraph before Table 1",
-        kind="interpretation",
-        paper="'Taking the straight line as the reference line through the origin and the target "
-              "point … in each track the Point records greater than reference values is 1, others "
-              "value is 0'; Q = 'distance between the point in the trajectory and the origin'.",
-        ours="Reference point i = (i/10)·target on the segment origin→target (the same 11-point "
-             "split); bit i = 1 iff |p_i| > (i/10)|target| (strictly; a tie is 0). Distances are "
-             "Euclidean in 3-D from D0 = (0, 0, 0).",
-        why="The only reading in which the reference line, split like the trajectory, yields one "
-            "reference value per passing point on Fig. 5's Q axis.",
-    ),
-    Erratum(
-        key="encoding-table1-rows",
-        where="Table 1, Fig. 4 and the example after Algorithm 2's definitions (§3)",
-        kind="erratum",
-        paper="Table 1 prints the pairs T_g1 ≻ T_b1 = 000000111 ≻ 111111111, T_g2 ≻ T_b2 = 000001111 ≻ "
-              "111110000 and T_g3 ≻ T_b3 = 111111111 ≻ 111100000; but Fig. 4's three trajectories ranked "
-              "T1 ≻ T3 ≻ T2 give the pairs (T1, T3), (T1, T2), (T3, T2), i.e. T_g2 = 000000111 and "
-              "T_b3 = 111110000, and §3's example writes T_g2 ≻ T_b2 as 000000111 ≻ 111110000. The text "
-              "and Fig. 4 agree with each other; the printed T_g2 and T_b3 match none of Fig. 4's "
-              "trajectories.",
-        ours="Both readings are kept and never mixed: track_data_table() builds Table 1 from recordings "
-             "and their ranking (the Fig. 4 reading, notebook 03); the printed rows are PAPER_TABLE1 / "
-             "paper_table1(), and dataset.TABLE1_PAIRS holds them as comparisons. The reconstructed "
-             "10-trajectory data set contains all five printed outcomes and its ranking satisfies the "
-             "three printed pairs and the three Fig. 4 pairs, so Fig. 6 and Table 2 do not depend on "
-             "which reading is right.",
-        why="The paper gives no way to decide: either the table has two typos (T_g2, T_b3) or Table 1 "
-            "shows pairs of the larger 10-trajectory database rather than of Fig. 4. Keeping both, "
-            "and data consistent with both, is the only reading that loses nothing.",
-    ),
-)
-
 
 def check_trajectory(trajectory, origin_tolerance: float = ORIGIN_TOLERANCE,
                      name: str = "trajectory") -> np.ndarray:
@@ -125,6 +89,7 @@ def check_trajectory(trajectory, origin_tolerance: float = ORIGIN_TOLERANCE,
         Wrong shape, NaN/inf, a start away from the origin (not D0-relative) or
         a target at the origin.
     """
+    origin_tolerance = as_finite(origin_tolerance, "origin_tolerance (m)", error=EncodingError, minimum=0)
     array = as_float_array(trajectory, f"{name} (start, P1..P9, target)", shape=(N_POINTS, 3),
                            error=EncodingError)
     if not np.all(np.isfinite(array)):
@@ -159,10 +124,16 @@ def reference_line(target, n_points: int = N_POINTS) -> np.ndarray:
     EncodingError
         ``target`` not numeric, not of shape (3,), not finite or at the
         origin; ``n_points`` not an integer >= 2.
+
+    Examples
+    --------
+    >>> reference_line([0.0, 0.3, -0.3], n_points=3)
+    array([[ 0.  ,  0.  , -0.  ],
+           [ 0.  ,  0.15, -0.15],
+           [ 0.  ,  0.3 , -0.3 ]])
     """
     target = as_float_array(target, "target", shape=(3,), error=EncodingError)
-    if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) or n_points < 2:
-        raise EncodingError(f"n_points must be an integer >= 2, got {n_points!r}")
+    n_points = as_count(n_points, "n_points", minimum=2, error=EncodingError)
     if not np.all(np.isfinite(target)):
         raise EncodingError(f"target must be a finite 3-vector, got {target!r}")
     if np.linalg.norm(target) <= 1e-9:
@@ -223,6 +194,17 @@ def encode(trajectory, name: str = "trajectory") -> np.ndarray:
     ------
     EncodingError
         See :func:`check_trajectory`.
+
+    Examples
+    --------
+    A reach that lags behind the straight-line reference at every passing point, and one ahead of it:
+
+    >>> s = np.linspace(0.0, 1.0, 11) ** 3
+    >>> pattern_to_string(encode(np.outer(s, [0.0, 0.3, -0.3])))
+    '000000000'
+    >>> s = np.linspace(0.0, 1.0, 11) ** 0.5
+    >>> pattern_to_string(encode(np.outer(s, [0.0, 0.3, -0.3])))
+    '111111111'
     """
     return point_profile(trajectory, name=name)["bit"].to_numpy()[1:-1].astype(int)
 
@@ -254,6 +236,9 @@ def encoding_margins(trajectory, name: str = "trajectory") -> np.ndarray:
 
 def _bits(bits, name="pattern") -> np.ndarray:
     array = np.asarray(bits)
+    if array.dtype.kind not in "iuf":
+        raise EncodingError(f"{name} must hold the numbers 0 and 1, got {array.dtype} values "
+                            f"{array.tolist()!r}"[:200])
     if array.shape != (N_BITS,):
         raise EncodingError(f"{name} must have 9 entries (P1..P9), got shape {array.shape}")
     if not np.all(np.isin(array, (0, 1))):
@@ -482,3 +467,42 @@ def plot_point_profile(trajectories: dict):
     ax.grid(alpha=0.3)
     fig.tight_layout()
     return fig
+
+
+# --- errata --------------------------------------------------------------------------------------
+
+ERRATA = (
+    Erratum(
+        key="encoding-fig5-rule",
+        where="§2.3, Fig. 5 and the paragraph before Table 1",
+        kind="interpretation",
+        paper="'Taking the straight line as the reference line through the origin and the target "
+              "point … in each track the Point records greater than reference values is 1, others "
+              "value is 0'; Q = 'distance between the point in the trajectory and the origin'.",
+        ours="Reference point i = (i/10)·target on the segment origin→target (the same 11-point "
+             "split); bit i = 1 iff |p_i| > (i/10)|target| (strictly; a tie is 0). Distances are "
+             "Euclidean in 3-D from D0 = (0, 0, 0).",
+        why="The only reading in which the reference line, split like the trajectory, yields one "
+            "reference value per passing point on Fig. 5's Q axis.",
+    ),
+    Erratum(
+        key="encoding-table1-rows",
+        where="Table 1, Fig. 4 and the example after Algorithm 2's definitions (§3)",
+        kind="erratum",
+        paper="Table 1 prints the pairs T_g1 ≻ T_b1 = 000000111 ≻ 111111111, T_g2 ≻ T_b2 = 000001111 ≻ "
+              "111110000 and T_g3 ≻ T_b3 = 111111111 ≻ 111100000; but Fig. 4's three trajectories ranked "
+              "T1 ≻ T3 ≻ T2 give the pairs (T1, T3), (T1, T2), (T3, T2), i.e. T_g2 = 000000111 and "
+              "T_b3 = 111110000, and §3's example writes T_g2 ≻ T_b2 as 000000111 ≻ 111110000. The text "
+              "and Fig. 4 agree with each other; the printed T_g2 and T_b3 match none of Fig. 4's "
+              "trajectories.",
+        ours="Both readings are kept and never mixed: track_data_table() builds Table 1 from recordings "
+             "and their ranking (the Fig. 4 reading, notebook 03); the printed rows are PAPER_TABLE1 / "
+             "paper_table1(), and reproduction.dataset.TABLE1_PAIRS holds them as comparisons. The reconstructed "
+             "10-trajectory data set contains all five printed outcomes and its ranking satisfies the "
+             "three printed pairs and the three Fig. 4 pairs, so Fig. 6 and Table 2 do not depend on "
+             "which reading is right.",
+        why="The paper gives no way to decide: either the table has two typos (T_g2, T_b3) or Table 1 "
+            "shows pairs of the larger 10-trajectory database rather than of Fig. 4. Keeping both, "
+            "and data consistent with both, is the only reading that loses nothing.",
+    ),
+)
