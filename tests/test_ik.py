@@ -5,8 +5,8 @@ import pinocchio as pin
 import pytest
 
 from cpnet_lab.errors import CpnetLabError, JointLimitError, KinematicsError
-from cpnet_lab.arm.kinematics import (HUMAN_ARM, KR210, IKResult, build_model, forward_kinematics,
-                                  geometric_jacobian, manipulability, solve_ik, solve_ik_numpy)
+from cpnet_lab.arm import (HUMAN_ARM, KR210, IKResult, build_model, forward_kinematics,
+                           geometric_jacobian, manipulability, solve_ik, solve_ik_numpy)
 from cpnet_lab.rng import make_rng
 
 

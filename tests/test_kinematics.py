@@ -4,7 +4,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from cpnet_lab.arm import kinematics as kin
+from cpnet_lab import arm as kin
 from cpnet_lab.errors import CpnetLabError, JointLimitError, KinematicsError
 from cpnet_lab.rng import make_rng
 
@@ -168,9 +168,14 @@ def test_sample_workspace_is_seeded_and_bounded():
         kin.sample_workspace(kin.HUMAN_ARM, 0)
 
 
-def test_errata_are_declared():
-    keys = {e.key for e in kin.ERRATA}
-    assert "kinematics-eq1-top-right" in keys
+def test_errata_sit_in_the_modules_they_concern():
+    from cpnet_lab import errata
+
+    table = errata.table("arm")
+    assert table.loc["kinematics-eq1-top-right", "module"] == "arm.dh"
+    assert table.loc["kinematics-human-arm-dh", "module"] == "arm.arms"
+    assert table.loc["kinematics-wrist-end-effector", "module"] == "arm.arms"
+    assert errata.pipeline_modules()[0].startswith("arm")
 
 
 _ROW = {"alpha_prev": 0.0, "a_prev": 0.1, "d": 0.0}

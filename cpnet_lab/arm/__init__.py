@@ -1,16 +1,32 @@
-"""Stage 1 (paper §2.1–2.2): the 6-DOF human arm and the KR210, modified D–H kinematics on Pinocchio, IK, drawing."""
+"""Stage 1 (paper §2.1–2.2): the 6-DOF human arm and the KR210, modified D–H kinematics on Pinocchio, IK, drawing.
+
+Modules: :mod:`~cpnet_lab.arm.dh` (eq. 1–2, forward kinematics, Jacobians),
+:mod:`~cpnet_lab.arm.arms` (the two D–H tables), :mod:`~cpnet_lab.arm.model`
+(the Pinocchio model), :mod:`~cpnet_lab.arm.ik` (damped least squares, any
+chain), :mod:`~cpnet_lab.arm.closed_form` (the KR210's closed form) and
+:mod:`~cpnet_lab.arm.drawing` (Figs. 1–2).  Import from here:
+``from cpnet_lab.arm import KR210, forward_kinematics, kr210_ik``.
+"""
 
 from __future__ import annotations
 
-from cpnet_lab.arm import kinematics
-from cpnet_lab.arm.kinematics import (
-    DHJoint, DHTable, FKResult, dh_transform, forward_kinematics, build_model,
-    end_effector_frame_id, sample_workspace, pinocchio_agreement, check_configuration, IKResult,
-    solve_ik, solve_ik_numpy, geometric_jacobian, manipulability, HUMAN_ARM, KR210,
+from cpnet_lab.arm import dh, arms, model, ik, closed_form, kinematics, drawing
+from cpnet_lab.arm.dh import (
+    DHJoint, DHTable, FKResult, dh_transform, check_configuration, forward_kinematics, geometric_jacobian,
+    manipulability, sample_workspace,
 )
-from cpnet_lab.arm import drawing
-from cpnet_lab.arm.drawing import (
-    new_3d_axes, draw_arm, draw_dh_frames, draw_workspace, set_equal_aspect,
-)
+from cpnet_lab.arm.arms import HUMAN_ARM, KR210, SUBJECT_STATURE, UPPER_ARM_LENGTH, FOREARM_LENGTH, HAND_LENGTH
+from cpnet_lab.arm.model import build_model, end_effector_frame_id, pinocchio_agreement
+from cpnet_lab.arm.ik import IKResult, solve_ik, solve_ik_numpy
+from cpnet_lab.arm.closed_form import KR210IKResult, kr210_ik
+from cpnet_lab.arm.drawing import new_3d_axes, draw_arm, draw_dh_frames, draw_workspace, set_equal_aspect
 
-__all__ = ['kinematics', 'drawing', 'DHJoint', 'DHTable', 'FKResult', 'dh_transform', 'forward_kinematics', 'build_model', 'end_effector_frame_id', 'sample_workspace', 'pinocchio_agreement', 'check_configuration', 'IKResult', 'solve_ik', 'solve_ik_numpy', 'geometric_jacobian', 'manipulability', 'HUMAN_ARM', 'KR210', 'new_3d_axes', 'draw_arm', 'draw_dh_frames', 'draw_workspace', 'set_equal_aspect']
+__all__ = [
+    'dh', 'arms', 'model', 'ik', 'closed_form', 'kinematics', 'drawing',
+    'DHJoint', 'DHTable', 'FKResult', 'dh_transform', 'check_configuration', 'forward_kinematics',
+    'geometric_jacobian', 'manipulability', 'sample_workspace',
+    'HUMAN_ARM', 'KR210', 'SUBJECT_STATURE', 'UPPER_ARM_LENGTH', 'FOREARM_LENGTH', 'HAND_LENGTH',
+    'build_model', 'end_effector_frame_id', 'pinocchio_agreement',
+    'IKResult', 'solve_ik', 'solve_ik_numpy', 'KR210IKResult', 'kr210_ik',
+    'new_3d_axes', 'draw_arm', 'draw_dh_frames', 'draw_workspace', 'set_equal_aspect',
+]

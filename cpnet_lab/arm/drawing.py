@@ -11,7 +11,7 @@ import numpy as np
 
 from cpnet_lab._checks import as_float_array
 from cpnet_lab.errors import InputError
-from cpnet_lab.arm.kinematics import DHTable, forward_kinematics
+from cpnet_lab.arm.dh import DHTable, forward_kinematics
 
 __all__ = ["new_3d_axes", "draw_arm", "draw_dh_frames", "draw_workspace", "set_equal_aspect"]
 
@@ -250,7 +250,7 @@ def draw_workspace(ax, points, colour: str = "tab:blue", label: str | None = Non
     ax : mpl_toolkits.mplot3d.axes3d.Axes3D
         Target axes.
     points : array_like, shape (N, 3)
-        Positions, m (e.g. from :func:`cpnet_lab.arm.kinematics.sample_workspace`).
+        Positions, m (e.g. from :func:`cpnet_lab.arm.dh.sample_workspace`).
     colour : str, optional
         Marker colour.
     label : str, optional
