@@ -38,7 +38,7 @@ from cpnet_lab.arm.arms import KR210
 from cpnet_lab.arm.dh import DHTable, forward_kinematics
 from cpnet_lab.errors import KinematicsError
 
-__all__ = ["KR210IKResult", "kr210_ik", "BRANCH_NAMES", "STATUSES"]
+__all__ = ["KR210IKResult", "kr210_ik", "kr210_ik_branches", "BRANCH_NAMES", "STATUSES"]
 
 #: Branch names by code: ``4 * back + 2 * elbow_down + wrist_flip``.
 BRANCH_NAMES = tuple(f"{s}/{e}/{w}" for s in ("front", "back") for e in ("up", "down") for w in ("noflip", "flip"))
@@ -53,6 +53,9 @@ _SINGULAR = 1e-10
 #: Slack on |cos(elbow)| <= 1 (rounding at the workspace boundary) and on the joint limits, rad.
 _REACH_SLACK = 1e-12
 _LIMIT_SLACK = 1e-12
+#: 1 on the wrist-flipped branches (odd codes), and the matching sign.
+_FLIP = np.tile([0.0, 1.0], 4)
+_FLIP_SIGN = 1.0 - 2.0 * _FLIP
 
 
 @dataclass(frozen=True)
@@ -241,11 +244,12 @@ def _held_angle(theta, cos, sin, hold, first):
 def _candidates(wrist, r6, geometry, q_ref):
     """All eight branches of every waypoint, as D–H angles (offsets included).
 
-    Returns ``theta`` (six (N, 8) arrays, one per joint), ``cos`` and ``sin``
-    (six arrays per shoulder (N, 2), shoulder x elbow (N, 2, 2) or branch
-    (N, 2, 2, 2), see :func:`_per_branch`), the reach mask (N, 8) and the
-    singular mask (N, 8).  Cosines and sines come from the geometry (ratios
-    of lengths), not from trigonometric calls on the angles.
+    Returns ``theta`` (six (N, 8) arrays, one per joint), ``unit`` (per
+    joint, its cosine and sine before the wrist flip and the flip's signs;
+    see :func:`_unit`), the reach mask (N, 8) and the singular mask (N, 8).
+    The wrist flip ``(q4 + pi, -q5, q6 + pi)`` is the last bit of the branch
+    code.  Cosines and sines come from the geometry (ratios of lengths), not
+    from trigonometric calls on the angles.
     """
     d1, a1, a2, a3, d4 = (geometry[k] for k in ("d1", "a1", "a2", "a3", "d4"))
     n = wrist.shape[0]
@@ -303,20 +307,25 @@ def _candidates(wrist, r6, geometry, q_ref):
         theta6 = np.where(wrist_singular, sum6, theta6)
         c6, s6 = np.where(wrist_singular, np.cos(theta6), c6), np.where(wrist_singular, np.sin(theta6), s6)
     theta = [_per_branch(t) for t in (theta1, theta2, theta3)]
-    # The wrist flip (q4 + pi, -q5, q6 + pi) is the last axis of the wrist joints' values.
-    theta += [_per_branch(np.stack(pair, axis=-1)) for pair in
-              ((theta4, theta4 + np.pi), (theta5, -theta5), (theta6, theta6 + np.pi))]
-    cos = [c1, c2, c3] + [np.stack(pair, axis=-1) for pair in ((c4, -c4), (c5, c5), (c6, -c6))]
-    sin = [s1, s2, s3] + [np.stack(pair, axis=-1) for pair in ((s4, -s4), (s5, -s5), (s6, -s6))]
+    theta += [_per_branch(theta4) + np.pi * _FLIP, _per_branch(theta5) * _FLIP_SIGN,
+              _per_branch(theta6) + np.pi * _FLIP]
+    unit = [(c1, s1, 1.0, 1.0), (c2, s2, 1.0, 1.0), (c3, s3, 1.0, 1.0), (c4, s4, _FLIP_SIGN, _FLIP_SIGN),
+            (c5, s5, 1.0, _FLIP_SIGN), (c6, s6, _FLIP_SIGN, _FLIP_SIGN)]
     singular = _per_branch(on_axis[:, None, None] | wrist_singular)
-    return theta, cos, sin, _per_branch(reach), singular
+    return theta, unit, _per_branch(reach), singular
 
 
 def _per_branch(values: np.ndarray) -> np.ndarray:
-    """Spread values per shoulder (N, 2), shoulder x elbow (N, 2, 2) or all three (N, 2, 2, 2) to (N, 8)."""
+    """Spread values per shoulder (N, 2) or per shoulder and elbow (N, 2, 2) to the eight branches (N, 8)."""
     n = values.shape[0]
     values = values.reshape(values.shape + (1,) * (4 - values.ndim))
-    return np.ascontiguousarray(np.broadcast_to(values, (n, 2, 2, 2)).reshape(n, 8))
+    return np.broadcast_to(values, (n, 2, 2, 2)).reshape(n, 8)
+
+
+def _unit(unit_entry):
+    """(cos, sin) of a joint on the eight branches, (N, 8) each, from an entry of :func:`_candidates`' ``unit``."""
+    cos, sin, cos_sign, sin_sign = unit_entry
+    return _per_branch(cos) * cos_sign, _per_branch(sin) * sin_sign
 
 
 def _limits(dh_table):
@@ -392,6 +401,41 @@ def _residuals(dh_table, tool, q, positions, rotations):
     return position, 2.0 * np.arcsin(np.minimum(gap / np.sqrt(8.0), 1.0))
 
 
+def _all_branches(positions, rotations, q_prev, tool, dh_table, geometry):
+    """Every branch of every waypoint, with what the branch choice needs.
+
+    Returns ``q_branches`` (six (N, 8) arrays, rad; single-turn joints at
+    their in-limit representative), ``features`` (N, k, 8) and ``first`` (k,)
+    (see :func:`_choose_branches`), ``reach`` (N, 8), ``valid`` (N, 8: reach
+    and within the limits) and ``singular`` (N, 8).
+    """
+    lower, upper, multi_turn = _limits(dh_table)
+    n = positions.shape[0]
+    r6 = rotations @ tool[:3, :3].T
+    wrist = positions - np.einsum("nij,j->ni", r6, tool[:3, 3])
+    theta, unit, reach, singular = _candidates(wrist, r6, geometry, q_prev)
+    offset = geometry["offset"]
+    q_branches, within = [], reach
+    features = np.empty((n, 6 + int(multi_turn.sum()), 8))      # see _choose_branches
+    first = np.empty(features.shape[1])
+    row = 0
+    for j in range(6):
+        q_j = theta[j] - offset[j]
+        if multi_turn[j]:
+            c, v = _unit(unit[j])
+            co, so = np.cos(offset[j]), np.sin(offset[j])               # (cos, sin) of q = theta - offset
+            features[:, row], features[:, row + 1] = c * co + v * so, v * co - c * so
+            first[row], first[row + 1] = np.cos(q_prev[j]), np.sin(q_prev[j])
+            row += 2
+        else:
+            q_j, ok = _representative(q_j, lower[j], upper[j])
+            within = within & ok
+            features[:, row], first[row] = q_j, q_prev[j]
+            row += 1
+        q_branches.append(q_j)
+    return q_branches, features, first, reach, within, singular
+
+
 def kr210_ik(positions, rotations, q_prev=None, *, tool=None, dh_table: DHTable = KR210,
              check: bool = True) -> KR210IKResult:
     """Closed-form inverse kinematics of the KR210 along a path of full-pose waypoints.
@@ -454,25 +498,8 @@ def kr210_ik(positions, rotations, q_prev=None, *, tool=None, dh_table: DHTable 
     positions, rotations, q_prev, tool = _check_inputs(positions, rotations, q_prev, tool, dh_table)
     lower, upper, multi_turn = _limits(dh_table)
     n = positions.shape[0]
-    r6 = rotations @ tool[:3, :3].T
-    wrist = positions - np.einsum("nij,j->ni", r6, tool[:3, 3])
-    theta, cos_theta, sin_theta, reach, singular = _candidates(wrist, r6, geometry, q_prev)
-    offset = geometry["offset"]
-    q_branches, features, first, within = [], [], [], reach
-    for j in range(6):
-        q_j = theta[j] - offset[j]
-        if multi_turn[j]:
-            co, so = np.cos(offset[j]), np.sin(offset[j])               # (cos, sin) of q = theta - offset
-            c, v = _per_branch(cos_theta[j]), _per_branch(sin_theta[j])
-            features += [c * co + v * so, v * co - c * so]
-            first += [np.cos(q_prev[j]), np.sin(q_prev[j])]
-        else:
-            q_j, ok = _representative(q_j, lower[j], upper[j])
-            within = within & ok
-            features.append(q_j)
-            first.append(q_prev[j])
-        q_branches.append(q_j)
-    valid = within
+    q_branches, features, first, reach, valid, singular = _all_branches(positions, rotations, q_prev, tool,
+                                                                       dh_table, geometry)
     n_solutions = valid.sum(axis=1)
     status = np.where(n_solutions > 0, "ok", np.where(reach.any(axis=1), "out_of_limits", "unreachable"))
     q = np.full((n, 6), np.nan)
@@ -482,7 +509,7 @@ def kr210_ik(positions, rotations, q_prev=None, *, tool=None, dh_table: DHTable 
     if rows.size == n:
         rows = slice(None)                   # every waypoint solved: views instead of copies
     if n_solutions.any():
-        chosen = _choose_branches(np.stack(features, axis=1)[rows], valid[rows], np.array(first))
+        chosen = _choose_branches(features[rows], valid[rows], first)
         picked = np.stack([np.take_along_axis(q_j[rows], chosen[:, None], axis=1)[:, 0] for q_j in q_branches],
                           axis=1)
         q[rows], wrapped[rows] = _unwrap_into_limits(picked, q_prev, lower, upper, multi_turn)
@@ -495,3 +522,47 @@ def kr210_ik(positions, rotations, q_prev=None, *, tool=None, dh_table: DHTable 
     return KR210IKResult(q=q, reachable=n_solutions > 0, status=status, branch=branch, n_solutions=n_solutions,
                          singular=singular[np.arange(n), np.maximum(branch, 0)] & (branch >= 0), wrapped=wrapped,
                          position_error=position_error, orientation_error=orientation_error)
+
+
+def kr210_ik_branches(positions, rotations, *, tool=None, dh_table: DHTable = KR210) -> tuple:
+    """Every closed-form solution of each pose: the eight branches side by side.
+
+    Parameters
+    ----------
+    positions, rotations, tool, dh_table
+        As :func:`kr210_ik`.
+
+    Returns
+    -------
+    q : numpy.ndarray, shape (N, 8, 6)
+        Joint angles of branch code b (see :data:`BRANCH_NAMES`), rad;
+        multi-turn joints at the representative nearest zero within the
+        limits.  NaN where the branch does not reach the pose.
+    reach : numpy.ndarray of bool, shape (N, 8)
+        The branch reaches the pose (the wrist centre is within reach).
+    within_limits : numpy.ndarray of bool, shape (N, 8)
+        The branch reaches the pose with every joint within its limits.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from cpnet_lab.arm import KR210, forward_kinematics, kr210_ik_branches
+    >>> pose = forward_kinematics(KR210, [0.3, 0.2, -0.4, 0.5, 0.8, -0.6]).end_effector
+    >>> q, reach, ok = kr210_ik_branches(pose[:3, 3], pose[:3, :3])
+    >>> q.shape, int(ok.sum())
+    ((1, 8, 6), 2)
+    >>> bool(np.abs(forward_kinematics(KR210, q[0][ok[0]]).end_effector - pose).max() < 1e-12)
+    True
+    """
+    geometry = _check_table(dh_table)
+    positions, rotations, q_prev, tool = _check_inputs(positions, rotations, None, tool, dh_table)
+    lower, upper, multi_turn = _limits(dh_table)
+    q_branches, _, _, reach, valid, _ = _all_branches(positions, rotations, q_prev, tool, dh_table, geometry)
+    q = np.stack(q_branches, axis=-1)
+    turns = q[..., multi_turn]
+    wrapped = _wrap(turns)
+    lo, hi = lower[multi_turn], upper[multi_turn]
+    wrapped = np.where(wrapped > hi, wrapped - _TWO_PI, np.where(wrapped < lo, wrapped + _TWO_PI, wrapped))
+    q[..., multi_turn] = wrapped
+    q[~reach] = np.nan
+    return q, reach, valid

@@ -275,6 +275,13 @@ def dh_transform(alpha_prev, a_prev, d, theta) -> np.ndarray:
     KinematicsError
         If an argument is not a real number (strings, bools, arrays for the
         scalar parameters) or not finite; the message names the argument.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from cpnet_lab.arm import dh_transform
+    >>> dh_transform(np.pi / 2, 0.35, 0.1, 0.0)[:3, 3].round(3).tolist()   # a along x, d along the new z
+    [0.35, -0.1, 0.0]
     """
     if isinstance(theta, (bool, np.bool_)):
         raise KinematicsError(f"dh_transform: theta must be a real number or array, got {theta!r}")
@@ -372,6 +379,23 @@ def forward_kinematics(dh_table: DHTable, q, enforce_limits: bool = False) -> FK
     FKResult
         End-effector pose, shape (4, 4) or (N, 4, 4), and every joint frame,
         shape (nq, 4, 4) or (N, nq, 4, 4), all in the base frame.
+
+    Raises
+    ------
+    KinematicsError
+        ``q`` of the wrong length or shape, not numeric, or not finite.
+    JointLimitError
+        With ``enforce_limits``, an angle outside its joint's limits.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from cpnet_lab.arm import HUMAN_ARM, forward_kinematics
+    >>> fk = forward_kinematics(HUMAN_ARM, np.zeros(6))      # the arm hangs straight down
+    >>> fk.position.round(4).tolist()
+    [0.0, 0.0, -0.5535]
+    >>> forward_kinematics(HUMAN_ARM, np.zeros((5, 6))).joint_positions.shape
+    (5, 8, 3)
     """
     q = check_configuration(dh_table, q, enforce_limits=enforce_limits)
     batch = q.shape[:-1]

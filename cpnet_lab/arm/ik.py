@@ -316,16 +316,22 @@ def solve_ik(model, targets, q0=None, *, frame=None, max_iterations: int = 100, 
 
     Notes
     -----
-    Why not ``pin-pink``: pink is differential IK — one QP per control tick
-    (joint position/velocity limits as constraints) that moves *towards* the
-    target — so reaching 1e-6 m at a waypoint takes several QP solves, each
-    with per-call Python overhead from its task/configuration objects and
-    ``qpsolvers``; it also pulls in ``qpsolvers`` (which needs SciPy, not in
-    this environment), a QP back end and ``loop-rate-limiters``.  The
-    position limits it would enforce are handled here by projection, and
-    joint speeds are checked after the replay (:func:`cpnet_lab.planning.core.replay`
-    reports peak speed over limit).  This loop reaches 1e-9 m on 4,000 KR210
-    poses in about 0.12 s (``benchmarks/bench_ik.py``).
+    Damped least squares handles any chain of 1-DOF joints (the human arm,
+    any D–H table) and reaches ``tol`` in one or two iterations per dense
+    waypoint.  Joint limits are enforced by projection; joint speeds are not
+    constrained here.  For the KR210, :func:`~cpnet_lab.arm.closed_form.kr210_ik`
+    gives every branch exactly and much faster; its ``q`` is a good ``q0``
+    when a waypoint must be refined here.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from cpnet_lab.arm import KR210, build_model, forward_kinematics, solve_ik
+    >>> q = np.array([[0.1, 0.2, -0.3, 0.4, 0.5, -0.6], [0.12, 0.21, -0.31, 0.41, 0.52, -0.6]])
+    >>> poses = forward_kinematics(KR210, q).end_effector
+    >>> result = solve_ik(build_model(KR210), poses, q0=q[0] + 0.01)
+    >>> result.all_converged, bool(result.position_error.max() <= 1e-9)
+    (True, True)
     """
     import pinocchio as pin
     import eigenpy

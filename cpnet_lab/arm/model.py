@@ -38,6 +38,17 @@ def build_model(dh_table: DHTable):
     pinocchio.Model
         ``model.nq == dh_table.nq``; ``model.getFrameId(dh_table.end_effector)``
         is the end-effector frame.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pinocchio as pin
+    >>> from cpnet_lab.arm import KR210, build_model
+    >>> model = build_model(KR210)
+    >>> data = model.createData()
+    >>> pin.framesForwardKinematics(model, data, np.zeros(6))
+    >>> model.nq, data.oMf[model.getFrameId("gripper")].translation.round(3).tolist()
+    (6, [2.153, 0.0, 1.946])
     """
     import pinocchio as pin
 
