@@ -207,3 +207,205 @@ def test_string_ragged_and_wrong_shape_targets_raise_kinematics_error(kr210_mode
         solve_ik(kr210_model, targets)
     with pytest.raises(KinematicsError, match="IK targets"):
         solve_ik_numpy(KR210, targets)
+
+
+# --- The KR210's closed form (kr210_ik) ---------------------------------------------------------
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+from cpnet_lab.arm import (BRANCH_NAMES, DHJoint, DHTable, KR210IKResult, kr210_ik,  # noqa: E402
+                           kr210_ik_branches)
+
+
+def _poses(q, dh_table=KR210):
+    pose = forward_kinematics(dh_table, q).end_effector
+    return pose[..., :3, 3], pose[..., :3, :3]
+
+
+def _fk_errors(q, positions, rotations, dh_table=KR210):
+    """Position (m) and rotation (rad) errors recomputed with cpnet_lab's FK, independent of kr210_ik."""
+    reached = forward_kinematics(dh_table, q).end_effector
+    pos = np.linalg.norm(reached[:, :3, 3] - positions, axis=1)
+    rel = np.einsum("nji,njk->nik", rotations, reached[:, :3, :3])
+    return pos, np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1) / 2, -1, 1))
+
+
+def _wrapped_gap(a, b):
+    d = np.asarray(a) - np.asarray(b)
+    return np.abs(d - 2 * np.pi * np.round(d / (2 * np.pi)))
+
+
+def _in_limit_configuration(draw_q, dh_table=KR210):
+    return np.clip(np.asarray(draw_q), dh_table.lower, dh_table.upper)
+
+
+_ANGLES = st.lists(st.floats(-6.2, 6.2, allow_nan=False), min_size=6, max_size=6)
+
+
+@settings(max_examples=150, deadline=None)
+@given(_ANGLES)
+def test_closed_form_recovers_any_in_limit_configuration(raw):
+    q = _in_limit_configuration(raw)
+    if abs(np.sin(q[4])) < 1e-6:          # wrist singular: only q4 + q6 is determined (tested separately)
+        q[4] = 0.1
+    positions, rotations = _poses(q)
+    result = kr210_ik(positions, rotations, q_prev=q)
+    assert result.status.tolist() == ["ok"] and result.reachable.all()
+    assert result.position_error[0] <= 1e-9 and result.orientation_error[0] <= 1e-9
+    pos, rot = _fk_errors(result.q, positions[None], rotations[None])
+    assert pos[0] <= 1e-9 and rot[0] <= 1e-7
+    # nearest to q_prev = q itself: the same configuration comes back (multi-turn joints exactly, not mod 2 pi)
+    np.testing.assert_allclose(result.q[0], q, atol=1e-7)
+    assert np.all((result.q >= KR210.lower - 1e-12) & (result.q <= KR210.upper + 1e-12))
+
+
+def test_closed_form_on_2000_random_poses_matches_fk_to_1e9():
+    rng = make_rng(5)
+    q = rng.uniform(KR210.lower, KR210.upper, size=(2000, 6))
+    positions, rotations = _poses(q)
+    result = kr210_ik(positions, rotations)
+    assert isinstance(result, KR210IKResult) and result.q.shape == (2000, 6)
+    assert result.all_reachable and result.unreachable.size == 0
+    pos, rot = _fk_errors(result.q, positions, rotations)
+    assert pos.max() <= 1e-9 and rot.max() <= 1e-7
+    assert result.position_error.max() <= 1e-9 and result.orientation_error.max() <= 1e-9
+    assert np.all((result.q >= KR210.lower - 1e-12) & (result.q <= KR210.upper + 1e-12))
+
+
+def test_every_branch_reaches_the_pose_and_the_wrist_flip_is_one_of_them():
+    rng = make_rng(8)
+    q = rng.uniform(KR210.lower, KR210.upper, size=(300, 6))
+    positions, rotations = _poses(q)
+    branches, reach, ok = kr210_ik_branches(positions, rotations)
+    assert branches.shape == (300, 8, 6) and len(BRANCH_NAMES) == 8
+    assert np.all(np.isnan(branches[~reach]))
+    reached = forward_kinematics(KR210, branches[reach]).end_effector
+    target = np.repeat(forward_kinematics(KR210, q).end_effector[:, None], 8, axis=1)[reach]
+    assert np.abs(reached - target).max() <= 1e-9
+    # every in-limit configuration has its wrist flip (q4 + pi, -q5, q6 + pi) among the in-limit solutions
+    assert np.all(ok.sum(axis=1) >= 2) and np.all(ok.sum(axis=1) % 2 == 0)
+    flipped = q + np.array([0, 0, 0, np.pi, 0, np.pi])
+    flipped[:, 4] *= -1
+    found = np.any(np.all(_wrapped_gap(branches, flipped[:, None]) < 1e-7, axis=2) & ok, axis=1)
+    assert found.all()
+
+
+def test_q_prev_selects_each_in_limit_branch():
+    q = np.array([0.3, 0.2, -0.4, 0.5, 0.8, -0.6])
+    positions, rotations = _poses(q)
+    branches, _, ok = kr210_ik_branches(positions, rotations)
+    codes = np.flatnonzero(ok[0])
+    assert codes.size >= 2
+    for code in codes:
+        result = kr210_ik(positions, rotations, q_prev=branches[0, code])
+        assert result.branch[0] == code and result.branch_names[0] == BRANCH_NAMES[code]
+        assert np.all(_wrapped_gap(result.q[0], branches[0, code]) < 1e-9)
+
+
+def test_closed_form_agrees_with_dls_along_a_path(kr210_model):
+    qs = smooth_joint_path(n=300)
+    poses = forward_kinematics(KR210, qs).end_effector
+    closed = kr210_ik(poses[:, :3, 3], poses[:, :3, :3], q_prev=qs[0])
+    dls = solve_ik(kr210_model, poses, q0=qs[0])
+    assert closed.all_reachable and dls.all_converged
+    assert closed.branch_switches.size == 0 and not closed.singular.any()
+    np.testing.assert_allclose(closed.q, dls.q, atol=1e-7)
+    np.testing.assert_allclose(closed.q, qs, atol=1e-9)
+    # DLS started at the closed form's answer needs no iteration: it is already within 1e-9
+    refined = solve_ik(kr210_model, poses[:5], q0=closed.q[0], warm_start="none")
+    assert refined.all_converged and refined.iterations[0] == 0
+
+
+def test_branch_choice_equals_a_greedy_loop_oracle():
+    """Random poses switch branches often; the prefix scan must equal the literal waypoint loop."""
+    rng = make_rng(13)
+    q = rng.uniform(KR210.lower, KR210.upper, size=(400, 6))
+    positions, rotations = _poses(q)
+    result = kr210_ik(positions, rotations, q_prev=np.zeros(6))
+    branches, _, ok = kr210_ik_branches(positions, rotations)
+    single = ~((KR210.upper - KR210.lower) >= 2 * np.pi)
+
+    def distance(a, b):   # angles for single-turn joints, chordal 2 - 2 cos for multi-turn ones
+        d = np.where(single, (a - b) ** 2, 2 - 2 * np.cos(a - b))
+        return d.sum(axis=-1)
+
+    previous, expected = np.zeros(6), []
+    for k in range(len(q)):
+        cost = np.where(ok[k], distance(branches[k], previous), np.inf)
+        expected.append(int(np.argmin(cost)))
+        previous = branches[k, expected[-1]]
+    assert result.branch.tolist() == expected
+    assert result.branch_switches.size > 50          # the oracle comparison covered real switching
+
+
+def test_wrist_singularity_is_crossed_continuously():
+    s = np.linspace(0, 1, 201)
+    qs = np.column_stack([0.2 + 0.1 * s, 0.1 + 0 * s, -0.3 + 0 * s, 0.4 + 0.2 * s, 0.3 - 0.6 * s, 0.1 + 0.3 * s])
+    positions, rotations = _poses(qs)
+    result = kr210_ik(positions, rotations, q_prev=qs[0])
+    assert result.all_reachable
+    assert result.singular[100] and result.singular.sum() == 1      # q5 = 0 exactly at s = 0.5
+    pos, rot = _fk_errors(result.q, positions, rotations)
+    assert pos.max() <= 1e-9 and rot.max() <= 1e-7
+    assert np.abs(np.diff(result.q, axis=0)).max() < 0.02           # no jump through the singularity
+    regular = ~result.singular
+    np.testing.assert_allclose(result.q[regular], qs[regular], atol=1e-6)
+    # at q5 = 0 only q4 + q6 is determined: q4 is held from the previous waypoint, q6 takes the rest
+    assert result.q[100, 3] == pytest.approx(result.q[99, 3], abs=1e-12)
+    assert result.q[100, 3] + result.q[100, 5] == pytest.approx(qs[100, 3] + qs[100, 5], abs=1e-9)
+
+
+def test_multi_turn_joints_unwrap_along_the_path_and_wrap_only_at_their_limits():
+    s = np.linspace(0, 1, 101)
+    qs = np.tile([0.1, 0.2, -0.3, 0.0, 0.6, 0.0], (101, 1))
+    qs[:, 3] = np.radians(150 + 60 * s)          # A4 through 180 degrees: continuous, no wrap
+    qs[:, 5] = np.radians(330 + 40 * s)          # A6 up to 370 degrees: past its 350 degree limit
+    positions, rotations = _poses(qs)
+    result = kr210_ik(positions, rotations, q_prev=qs[0])
+    assert result.all_reachable
+    np.testing.assert_allclose(result.q[:, 3], qs[:, 3], atol=1e-9)
+    beyond = qs[:, 5] > KR210.upper[5]
+    np.testing.assert_array_equal(result.wrapped, beyond)
+    np.testing.assert_allclose(result.q[~beyond, 5], qs[~beyond, 5], atol=1e-9)
+    np.testing.assert_allclose(result.q[beyond, 5], qs[beyond, 5] - 2 * np.pi, atol=1e-9)
+    assert result.summary()["wrapped"] == int(beyond.sum())
+
+
+def test_unreachable_and_out_of_limit_waypoints_are_reported_not_raised():
+    qs = smooth_joint_path(n=30)
+    positions, rotations = _poses(qs)
+    positions = positions.copy()
+    positions[10:15] *= 5.0                      # far outside the 3 m reach
+    # 2.3 m below the base: in reach, but only with the shoulder far past its -45 degree limit
+    q_bad = np.radians([0.0, -180.0, -90.0, 0.0, 30.0, 0.0])
+    positions[20], rotations[20] = _poses(q_bad)
+    _, reach_bad, ok_bad = kr210_ik_branches(positions[20], rotations[20])
+    assert reach_bad.any() and not ok_bad.any()
+    result = kr210_ik(positions, rotations, q_prev=qs[0])
+    assert result.status[10:15].tolist() == ["unreachable"] * 5 and result.status[20] == "out_of_limits"
+    assert result.unreachable.tolist() == [10, 11, 12, 13, 14, 20]
+    assert np.isnan(result.q[result.unreachable]).all() and (result.branch[result.unreachable] == -1).all()
+    assert np.isnan(result.position_error[result.unreachable]).all()
+    fine = result.reachable
+    np.testing.assert_allclose(result.q[fine], qs[fine], atol=1e-9)   # the path resumes on its branch
+    summary = result.summary()
+    assert (summary["ok"], summary["unreachable"], summary["out_of_limits"]) == (24, 5, 1)
+
+
+def test_tool_and_other_kr210_type_tables():
+    q = make_rng(2).uniform(KR210.lower, KR210.upper, size=(50, 6))
+    tool = np.eye(4)
+    tool[:3, :3] = pin.rpy.rpyToMatrix(0.1, -0.2, 0.3)
+    tool[:3, 3] = [0.02, -0.01, 0.25]
+    poses = forward_kinematics(KR210, q).joint_frames[:, -1] @ tool
+    result = kr210_ik(poses[:, :3, 3], poses[:, :3, :3], tool=tool)
+    reached = forward_kinematics(KR210, result.q).joint_frames[:, -1] @ tool
+    assert result.all_reachable and np.abs(reached - poses).max() <= 1e-9
+    # a longer-armed variant with other offsets: the closed form reads its lengths from the table
+    joints = [DHJoint(j.name, j.alpha_prev, j.a_prev * 1.3, j.d * 0.8, j.theta_offset + 0.1 * (i % 2),
+                      j.lower, j.upper) for i, j in enumerate(KR210.joints)]
+    variant = DHTable("kr210_variant", tuple(joints), tool=KR210.tool, end_effector="gripper")
+    positions, rotations = _poses(q, variant)
+    result = kr210_ik(positions, rotations, dh_table=variant)
+    pos, rot = _fk_errors(result.q, positions, rotations, variant)
+    assert result.all_reachable and pos.max() <= 1e-9 and rot.max() <= 1e-7

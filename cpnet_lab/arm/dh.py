@@ -312,6 +312,17 @@ def dh_transform(alpha_prev, a_prev, d, theta) -> np.ndarray:
     return out
 
 
+def _has_bool(value) -> bool:
+    """True if ``value`` is a bool or an array / nested sequence containing one (bools are not angles)."""
+    if isinstance(value, (bool, np.bool_)):
+        return True
+    if isinstance(value, np.ndarray):
+        return value.dtype == bool or (value.dtype == object and any(_has_bool(v) for v in value.flat))
+    if isinstance(value, (list, tuple)):
+        return any(_has_bool(v) for v in value)
+    return False
+
+
 def check_configuration(dh_table: DHTable, q, enforce_limits: bool = False) -> np.ndarray:
     """Validate joint angles against a table; return them as a float array.
 
@@ -338,15 +349,14 @@ def check_configuration(dh_table: DHTable, q, enforce_limits: bool = False) -> n
     """
     if not isinstance(dh_table, DHTable):
         raise KinematicsError(f"expected a DHTable, got {type(dh_table).__name__}")
-    try:
-        q = np.asarray(q, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise KinematicsError(f"{dh_table.name}: joint angles are not numeric ({exc})") from exc
-    if q.ndim not in (1, 2) or q.shape[-1] != dh_table.nq:
-        raise KinematicsError(
-            f"{dh_table.name}: expected joint angles of shape ({dh_table.nq},) or (N, {dh_table.nq}), got {q.shape}")
+    label = f"{dh_table.name}: joint angles q"
+    if _has_bool(q):
+        raise KinematicsError(f"{label} must be angles in rad, not booleans; got {q!r}")
+    q = as_float_array(q, label, shape=[(dh_table.nq,), (None, dh_table.nq)], error=KinematicsError)
     if not np.all(np.isfinite(q)):
-        raise KinematicsError(f"{dh_table.name}: joint angles contain NaN or infinity")
+        bad = np.argwhere(~np.isfinite(q))[0]
+        raise KinematicsError(f"{label} contain NaN or infinity (first at index {tuple(bad.tolist())}, "
+                              f"joint {dh_table.joints[bad[-1]].name})")
     if enforce_limits:
         tol = 1e-12
         below = q < dh_table.lower - tol
@@ -477,8 +487,10 @@ def sample_workspace(dh_table: DHTable, n: int = 5000, seed=None) -> np.ndarray:
     numpy.ndarray, shape (n, 3)
         Positions in the base frame, m.
     """
-    if not isinstance(n, (int, np.integer)) or n < 1:
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
         raise KinematicsError(f"sample_workspace: n must be a positive integer, got {n!r}")
+    if not isinstance(dh_table, DHTable):
+        raise KinematicsError(f"sample_workspace: dh_table must be a DHTable, got {type(dh_table).__name__}")
     rng = make_rng(seed)
     q = rng.uniform(dh_table.lower, dh_table.upper, size=(int(n), dh_table.nq))
     return forward_kinematics(dh_table, q).position

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cpnet_lab.arm.dh import DHTable, forward_kinematics, geometric_jacobian
+from cpnet_lab.arm.dh import DHTable, _has_bool, forward_kinematics, geometric_jacobian
 from cpnet_lab.arm.model import build_model
 from cpnet_lab.errors import JointLimitError, KinematicsError
 from cpnet_lab.rng import make_rng
@@ -128,6 +128,8 @@ def _parse_targets(targets):
 
     if isinstance(targets, pin.SE3):
         targets = [targets]
+    if _has_bool(targets):
+        raise KinematicsError("IK targets must be positions (m) or poses, not booleans")
     if isinstance(targets, (list, tuple)) and targets and all(isinstance(t, pin.SE3) for t in targets):
         array = np.array([t.homogeneous for t in targets], dtype=float)
     else:
@@ -168,6 +170,8 @@ def _parse_targets(targets):
 def _check_q0(q0, lower, upper, nq, name):
     if q0 is None:
         return None
+    if _has_bool(q0):
+        raise KinematicsError(f"q0 must be {nq} joint angles (rad), not booleans; got {q0!r}")
     try:
         q0 = np.array(q0, dtype=float)
     except (TypeError, ValueError) as exc:

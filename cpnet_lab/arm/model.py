@@ -103,7 +103,7 @@ def pinocchio_agreement(dh_table: DHTable, n: int = 1000, seed=None) -> dict:
     """
     import pinocchio as pin
 
-    if not isinstance(n, (int, np.integer)) or n < 1:
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
         raise KinematicsError(f"pinocchio_agreement: n must be a positive integer, got {n!r}")
     model = build_model(dh_table)
     data = model.createData()
