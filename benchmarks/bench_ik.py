@@ -1,9 +1,13 @@
-"""Benchmark: full-pose IK of a 4,000-waypoint KR210 path (issue 6).
+"""Benchmark: full-pose IK of a 4,000-waypoint KR210 path, closed form beside damped least squares.
 
-Goal: 4,000 full-pose waypoints (4 s of a 1 kHz replay) solved in <= 0.2 s in
-total with a maximum position error <= 1e-6 m.  Compared in the same run with
-the plain-NumPy damped-least-squares implementation
-(:func:`cpnet_lab.arm.kinematics.solve_ik_numpy`) and, when it is importable,
+Goals: the closed form (:func:`cpnet_lab.arm.kr210_ik`, all eight branches,
+nearest-previous branch) solves 4,000 full-pose waypoints (4 s of a 1 kHz
+replay) in <= 10 ms (median of repeats) with a position error <= 1e-9 m
+checked by forward kinematics; damped least squares
+(:func:`cpnet_lab.arm.solve_ik`) in <= 0.2 s with an error <= 1e-6 m.  Both
+run in the same process, on the same poses, so their ratio is measured, not
+quoted.  Also compared: the plain-NumPy damped-least-squares implementation
+(:func:`cpnet_lab.arm.solve_ik_numpy`) and, when it is importable,
 roboticstoolbox-python's ``ikine_LM`` (an optional, benchmark-only dependency;
 skipped with a printed reason otherwise).
 
@@ -12,7 +16,7 @@ The path: the gripper moves along a minimum-jerk planar arc of 0.8 m chord and
 down-forward), starting from a known configuration.
 
 roboticstoolbox comparison: the KR210 is built as an ``rtb.DHRobot`` of
-``RevoluteMDH`` links from :data:`cpnet_lab.arm.kinematics.KR210` (modified D–H,
+``RevoluteMDH`` links from :data:`cpnet_lab.arm.KR210` (modified D–H,
 joint offsets, limits, tool 0.303 m along z), its FK is checked against ours
 at a few configurations, and ``ikine_LM`` (C++ back end, warm-started at the
 previous waypoint's solution, as solve_ik is) is timed on the first
@@ -34,11 +38,15 @@ from __future__ import annotations
 import numpy as np
 
 from common import append_results, summary, time_calls  # benchmarks/common.py, beside this script
-from cpnet_lab.arm.kinematics import KR210, build_model, forward_kinematics, solve_ik, solve_ik_numpy
+from cpnet_lab.arm import KR210, build_model, forward_kinematics, kr210_ik, solve_ik, solve_ik_numpy
 
 N_WAYPOINTS = 4000
 GOAL_SECONDS = 0.2
 GOAL_ERROR = 1e-6
+GOAL_CLOSED_FORM_SECONDS = 0.010
+GOAL_CLOSED_FORM_ERROR = 1e-9
+#: Repeats of the closed form (it is fast; more repeats steady the median on a shared machine).
+CLOSED_FORM_REPEATS = 31
 #: Poses of the path ikine_LM is timed on (the first ones; its per-waypoint Python call is slow).
 RTB_WAYPOINTS = 400
 FK_CHECK_TOLERANCE = 1e-9
@@ -105,10 +113,27 @@ def kr210_arc_path(n: int = N_WAYPOINTS):
     return q_start, poses
 
 
+def closed_form_rows(poses, q_start):
+    """Rows of the closed form with and without its forward-kinematics residual check; (rows, stats, result)."""
+    positions, rotations = poses[:, :3, 3].copy(), poses[:, :3, :3].copy()
+    rows, stats = [], {}
+    for label, check in (("kr210_ik (closed form, FK residual check)", True), ("kr210_ik (closed form, no check)", False)):
+        result = kr210_ik(positions, rotations, q_prev=q_start, check=check)
+        samples = time_calls(lambda: kr210_ik(positions, rotations, q_prev=q_start, check=check),
+                             repeat=CLOSED_FORM_REPEATS)
+        stats[check] = summary(samples)
+        error = float(np.linalg.norm(forward_kinematics(KR210, result.q).position - poses[:, :3, 3], axis=1).max())
+        rows.append([label, stats[check]["median"], stats[check]["worst"], int(result.reachable.sum()),
+                     float(np.nanmax(result.position_error)) if check else float("nan"), error, 0.0])
+        if check:
+            checked = result
+    return rows, stats, checked
+
+
 def main() -> int:
     q_start, poses = kr210_arc_path()
     model = build_model(KR210)
-    rows = []
+    rows, closed_stats, closed = closed_form_rows(poses, q_start)
     ours = solve_ik(model, poses, q0=q_start)
     samples = time_calls(lambda: solve_ik(model, poses, q0=q_start), repeat=7)
     stats = summary(samples)
@@ -130,15 +155,29 @@ def main() -> int:
         rows.append(rtb_row)
     print(rtb_note)
 
-    met = stats["median"] <= GOAL_SECONDS and check <= GOAL_ERROR and ours.all_converged
-    notes = (f"{N_WAYPOINTS} full-pose waypoints (constant orientation, min-jerk arc). Goal: <= {GOAL_SECONDS} s "
-             f"total, max position error <= {GOAL_ERROR:g} m: {'MET' if met else 'MISSED'} "
-             f"(median {stats['median']:.3f} s; {base_stats['median'] / stats['median']:.1f}x faster than "
-             f"plain NumPy). 'FK check' recomputes the error with cpnet_lab's own D-H FK. {rtb_note}")
-    append_results("Inverse kinematics: 4,000 KR210 waypoints",
+    agreement = float(np.abs(closed.q - ours.q).max())
+    closed_fk = rows[0][5]
+    met_dls = stats["median"] <= GOAL_SECONDS and check <= GOAL_ERROR and ours.all_converged
+    closed_median = closed_stats[True]["median"]
+    met_closed = (closed_median <= GOAL_CLOSED_FORM_SECONDS and closed_fk <= GOAL_CLOSED_FORM_ERROR
+                  and closed.all_reachable)
+    verdict = "MET" if met_closed else (f"MISSED by {closed_median / GOAL_CLOSED_FORM_SECONDS:.2f}x"
+                                        if closed.all_reachable and closed_fk <= GOAL_CLOSED_FORM_ERROR else "MISSED")
+    notes = (f"{N_WAYPOINTS} full-pose waypoints (constant orientation, min-jerk arc), all solvers in one run. "
+             f"Closed form goal: median <= {1e3 * GOAL_CLOSED_FORM_SECONDS:g} ms with the FK residual check, "
+             f"max position error <= {GOAL_CLOSED_FORM_ERROR:g} m: {verdict} (median "
+             f"{1e3 * closed_median:.2f} ms with check, {1e3 * closed_stats[False]['median']:.2f} ms without, best "
+             f"{1e3 * closed_stats[True]['best']:.2f} ms, over {CLOSED_FORM_REPEATS} repeats); "
+             f"{stats['median'] / closed_median:.0f}x faster than solve_ik, whose solution it matches to "
+             f"{agreement:.1e} rad; {closed.branch_switches.size} branch switches. "
+             f"DLS goal: <= {GOAL_SECONDS} s total, max position error <= {GOAL_ERROR:g} m: "
+             f"{'MET' if met_dls else 'MISSED'} (median {stats['median']:.3f} s; "
+             f"{base_stats['median'] / stats['median']:.1f}x faster than plain NumPy). "
+             f"'FK check' recomputes the error with cpnet_lab's own D-H FK. {rtb_note}")
+    append_results("Inverse kinematics: 4,000 KR210 waypoints, closed form and DLS",
                    ["solver", "median (s)", "worst (s)", "converged", "max pos. error (m)",
                     "FK check (m)", "mean iterations"], rows, notes)
-    return 0 if met else 1
+    return 0 if (met_dls and met_closed) else 1
 
 
 if __name__ == "__main__":

@@ -260,3 +260,21 @@ def test_drawing_input_errors_are_named():
     with pytest.raises(InputError, match="joint angles q"):
         draw_arm(ax, kin.HUMAN_ARM, "abcdef")
     plt.close(fig)
+
+
+@pytest.mark.parametrize("table", [kin.HUMAN_ARM, kin.KR210])
+def test_tip_poses_equal_forward_kinematics(table):
+    q = make_rng(4).uniform(table.lower, table.upper, size=(200, table.nq))
+    rotations, positions = kin.tip_poses(table, q)
+    fk = kin.forward_kinematics(table, q)
+    np.testing.assert_allclose(positions, fk.position, atol=1e-14)
+    np.testing.assert_allclose(rotations, fk.end_effector[:, :3, :3], atol=1e-14)
+    tool = np.eye(4)
+    tool[:3, 3] = [0.1, -0.2, 0.05]
+    tool[:3, :3] = pin.rpy.rpyToMatrix(0.3, 0.2, -0.1)
+    rotations, positions = kin.tip_poses(table, q, tool)
+    expected = fk.joint_frames[:, -1] @ tool
+    np.testing.assert_allclose(positions, expected[:, :3, 3], atol=1e-14)
+    np.testing.assert_allclose(rotations, expected[:, :3, :3], atol=1e-14)
+    with pytest.raises(KinematicsError, match=r"shape \(N, 6\)"):
+        kin.tip_poses(table, q[0])

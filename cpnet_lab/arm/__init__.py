@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from cpnet_lab.arm import dh, arms, model, ik, closed_form, kinematics, drawing
 from cpnet_lab.arm.dh import (
-    DHJoint, DHTable, FKResult, dh_transform, check_configuration, forward_kinematics, geometric_jacobian,
+    DHJoint, DHTable, FKResult, dh_transform, check_configuration, forward_kinematics, tip_poses, geometric_jacobian,
     manipulability, sample_workspace,
 )
 from cpnet_lab.arm.arms import HUMAN_ARM, KR210, SUBJECT_STATURE, UPPER_ARM_LENGTH, FOREARM_LENGTH, HAND_LENGTH
@@ -23,7 +23,7 @@ from cpnet_lab.arm.drawing import new_3d_axes, draw_arm, draw_dh_frames, draw_wo
 
 __all__ = [
     'dh', 'arms', 'model', 'ik', 'closed_form', 'kinematics', 'drawing',
-    'DHJoint', 'DHTable', 'FKResult', 'dh_transform', 'check_configuration', 'forward_kinematics',
+    'DHJoint', 'DHTable', 'FKResult', 'dh_transform', 'check_configuration', 'forward_kinematics', 'tip_poses',
     'geometric_jacobian', 'manipulability', 'sample_workspace',
     'HUMAN_ARM', 'KR210', 'SUBJECT_STATURE', 'UPPER_ARM_LENGTH', 'FOREARM_LENGTH', 'HAND_LENGTH',
     'build_model', 'end_effector_frame_id', 'pinocchio_agreement',

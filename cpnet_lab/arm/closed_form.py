@@ -35,7 +35,7 @@ import numpy as np
 
 from cpnet_lab._checks import as_float_array
 from cpnet_lab.arm.arms import KR210
-from cpnet_lab.arm.dh import DHTable, forward_kinematics
+from cpnet_lab.arm.dh import DHTable, tip_poses
 from cpnet_lab.errors import KinematicsError
 
 __all__ = ["KR210IKResult", "kr210_ik", "kr210_ik_branches", "BRANCH_NAMES", "STATUSES"]
@@ -50,12 +50,11 @@ _TWO_PI = 2.0 * np.pi
 _ALPHAS = (0.0, -np.pi / 2, 0.0, -np.pi / 2, np.pi / 2, -np.pi / 2)
 #: Below this, sin(q5) (wrist) or the wrist centre's distance to the q1 axis (shoulder) counts as zero.
 _SINGULAR = 1e-10
-#: Slack on |cos(elbow)| <= 1 (rounding at the workspace boundary) and on the joint limits, rad.
+#: Slack on |cos(elbow)| <= 1 (rounding at the workspace boundary).
 _REACH_SLACK = 1e-12
-_LIMIT_SLACK = 1e-12
-#: 1 on the wrist-flipped branches (odd codes), and the matching sign.
-_FLIP = np.tile([0.0, 1.0], 4)
-_FLIP_SIGN = 1.0 - 2.0 * _FLIP
+#: Slack on the joint limits, rad: near the wrist singularity q4 and q6 carry rounding errors of
+#: about 1e-16 / sin(q5); a value within the slack of a limit is set onto it.
+_LIMIT_SLACK = 1e-9
 
 
 @dataclass(frozen=True)
@@ -244,12 +243,13 @@ def _held_angle(theta, cos, sin, hold, first):
 def _candidates(wrist, r6, geometry, q_ref):
     """All eight branches of every waypoint, as D–H angles (offsets included).
 
-    Returns ``theta`` (six (N, 8) arrays, one per joint), ``unit`` (per
-    joint, its cosine and sine before the wrist flip and the flip's signs;
-    see :func:`_unit`), the reach mask (N, 8) and the singular mask (N, 8).
-    The wrist flip ``(q4 + pi, -q5, q6 + pi)`` is the last bit of the branch
-    code.  Cosines and sines come from the geometry (ratios of lengths), not
-    from trigonometric calls on the angles.
+    The branches form a grid (N, shoulder, elbow, wrist): the code is
+    ``4 s + 2 e + w``, and a joint's values have size 1 along the axes it
+    does not depend on (q1 is (N, 2, 1, 1), q2 and q3 (N, 2, 2, 1)).
+    Returns ``joints`` (per joint: angle, cosine, sine on that grid),
+    ``reach`` (N, 2, 1, 1) and ``singular`` (N, 2, 2, 1).  The wrist flip is
+    ``(q4 + pi, -q5, q6 + pi)``.  Cosines and sines come from the geometry
+    (ratios of lengths), not from trigonometric calls on the angles.
     """
     d1, a1, a2, a3, d4 = (geometry[k] for k in ("d1", "a1", "a2", "a3", "d4"))
     n = wrist.shape[0]
@@ -306,26 +306,27 @@ def _candidates(wrist, r6, geometry, q_ref):
                         np.arctan2(r36[0, 1], -r36[0, 0]) + theta4)
         theta6 = np.where(wrist_singular, sum6, theta6)
         c6, s6 = np.where(wrist_singular, np.cos(theta6), c6), np.where(wrist_singular, np.sin(theta6), s6)
-    theta = [_per_branch(t) for t in (theta1, theta2, theta3)]
-    theta += [_per_branch(theta4) + np.pi * _FLIP, _per_branch(theta5) * _FLIP_SIGN,
-              _per_branch(theta6) + np.pi * _FLIP]
-    unit = [(c1, s1, 1.0, 1.0), (c2, s2, 1.0, 1.0), (c3, s3, 1.0, 1.0), (c4, s4, _FLIP_SIGN, _FLIP_SIGN),
-            (c5, s5, 1.0, _FLIP_SIGN), (c6, s6, _FLIP_SIGN, _FLIP_SIGN)]
-    singular = _per_branch(on_axis[:, None, None] | wrist_singular)
-    return theta, unit, _per_branch(reach), singular
+    flip = lambda a, b: np.stack([a, b], axis=-1)                              # noqa: E731  (w axis last)
+    joints = [(theta1[:, :, None, None], c1[:, :, None, None], s1[:, :, None, None]),
+              (theta2[..., None], c2[..., None], s2[..., None]),
+              (theta3[..., None], c3[..., None], s3[..., None]),
+              (flip(theta4, theta4 + np.pi), flip(c4, -c4), flip(s4, -s4)),
+              (flip(theta5, -theta5), c5[..., None], flip(s5, -s5)),
+              (flip(theta6, theta6 + np.pi), flip(c6, -c6), flip(s6, -s6))]
+    return joints, reach[:, :, None, None], (on_axis[:, None, None] | wrist_singular)[..., None]
 
 
-def _per_branch(values: np.ndarray) -> np.ndarray:
-    """Spread values per shoulder (N, 2) or per shoulder and elbow (N, 2, 2) to the eight branches (N, 8)."""
-    n = values.shape[0]
-    values = values.reshape(values.shape + (1,) * (4 - values.ndim))
-    return np.broadcast_to(values, (n, 2, 2, 2)).reshape(n, 8)
+def _spread(values: np.ndarray) -> np.ndarray:
+    """Values on the branch grid (N, S, E, W), each axis of size 1 or 2, as (N, 8) by branch code."""
+    return np.broadcast_to(values, values.shape[:1] + (2, 2, 2)).reshape(values.shape[0], 8)
 
 
-def _unit(unit_entry):
-    """(cos, sin) of a joint on the eight branches, (N, 8) each, from an entry of :func:`_candidates`' ``unit``."""
-    cos, sin, cos_sign, sin_sign = unit_entry
-    return _per_branch(cos) * cos_sign, _per_branch(sin) * sin_sign
+def _at(values: np.ndarray, codes) -> np.ndarray:
+    """Values (M, S, E, W) of branch ``codes`` (an int or (M,) ints) at each of the M waypoints, shape (M,)."""
+    codes = np.asarray(codes)
+    index = [(codes >> 2) & 1, (codes >> 1) & 1, codes & 1]
+    index = [i if size == 2 else 0 for i, size in zip(index, values.shape[1:])]
+    return values[(np.arange(values.shape[0]),) + tuple(index)]
 
 
 def _limits(dh_table):
@@ -339,36 +340,60 @@ def _representative(q, lower, upper):
     turns = (q - lower) / _TWO_PI
     rep = lower + _TWO_PI * (turns - np.floor(turns))                 # lower + (q - lower) mod 2 pi
     rep = np.where(rep > upper + _LIMIT_SLACK, rep - _TWO_PI, rep)    # a value a rounding error below lower
-    return rep, (rep >= lower - _LIMIT_SLACK) & (rep <= upper + _LIMIT_SLACK)
+    ok = (rep >= lower - _LIMIT_SLACK) & (rep <= upper + _LIMIT_SLACK)
+    return np.where(ok, np.clip(rep, lower, upper), rep), ok
 
 
-def _choose_branches(features, valid, first):
-    """Greedy nearest-previous branch of each waypoint, shape (M,), by a parallel prefix scan.
+def _distance(joints, reference, rows) -> np.ndarray:
+    """Squared joint-space distance (len(rows), 8) from ``reference`` to every branch at waypoints ``rows``.
 
-    ``features`` (M, k, 8) embed the candidates so that squared Euclidean
-    distance is the joint-space distance: single-turn joints as angles,
-    multi-turn joints as (cos, sin), whose term is the chordal
-    ``2 - 2 cos(dq)`` (= dq² to fourth order; no unwrapping needed);
-    ``first`` (k,) embeds ``q_prev``.  ``step[k, b]`` is the branch chosen at
-    waypoint k when waypoint k-1 took branch b (the nearest valid one);
-    the branch at k is ``step[k] o ... o step[1] (c0)``, the maps composed in
-    ceil(log2 M) rounds of gathers.
+    Single-turn joints contribute dq²; multi-turn joints the chordal
+    ``|(cos, sin) - (cos, sin)_ref|² = 2 - 2 cos(dq)`` (dq² to fourth order,
+    and no unwrapping needed).  ``reference`` holds per joint an angle, or a
+    (cos, sin) pair, each a scalar or shaped (len(rows), 1, 1, 1).
     """
-    f = features
-    c0 = int(np.argmin(np.where(valid[0], ((f[0] - first[:, None]) ** 2).sum(axis=0), np.inf)))
-    if f.shape[0] == 1:
+    total = 0.0
+    for (q, cos, sin, multi), ref in zip(joints, reference):
+        total = total + ((cos[rows] - ref[0]) ** 2 + (sin[rows] - ref[1]) ** 2 if multi else (q[rows] - ref) ** 2)
+    return _spread(total)
+
+
+def _reference(joints, code, rows, q=None):
+    """The ``reference`` of :func:`_distance` for branch ``code`` at waypoints ``rows``, or for a configuration ``q``."""
+    if q is not None:
+        return [(np.cos(q[j]), np.sin(q[j])) if multi else q[j] for j, (_, _, _, multi) in enumerate(joints)]
+    column = lambda values: _at(values[rows], code)[:, None, None, None]       # noqa: E731
+    return [(column(cos), column(sin)) if multi else column(q) for q, cos, sin, multi in joints]
+
+
+def _choose_branches(joints, valid, q_prev):
+    """Greedy nearest-previous branch of each waypoint, shape (M,), in the metric of :func:`_distance`.
+
+    Waypoint 0 takes the valid branch nearest ``q_prev``.  When every
+    waypoint's nearest valid branch to the previous one's is the same branch
+    (a path on one branch, checked with (M-1, 8) distances) that is the
+    answer.  Otherwise ``step[k, b]``, the branch chosen at waypoint k when
+    waypoint k-1 took branch b, is computed for all 8 x 8 pairs, and the
+    branch at k is ``step[k] o ... o step[1] (c0)``, the maps composed by a
+    parallel prefix scan in ceil(log2 M) rounds of gathers.
+    """
+    m = valid.shape[0]
+    c0 = int(np.argmin(np.where(valid[0], _distance(joints, _reference(joints, None, None, q_prev), slice(0, 1))[0],
+                                np.inf)))
+    if m == 1:
         return np.array([c0])
-    # |a - b|^2 = |a|^2 + |b|^2 - 2 a.b; |a|^2 is constant along a row of the argmin, so it is left out.
+    near = _distance(joints, _reference(joints, c0, slice(None, -1)), slice(1, None))
+    if np.all(np.argmin(np.where(valid[1:], near, np.inf), axis=1) == c0):
+        return np.full(m, c0)
+    # |a - b|² = |a|² + |b|² - 2 a.b over an embedding f (M, k, 8); |a|² is constant along an argmin row.
+    f = np.stack([_spread(part) for q, cos, sin, multi in joints for part in ((cos, sin) if multi else (q,))], axis=1)
     norms = np.einsum("mkb,mkb->mb", f, f)
     cost = norms[1:, None, :] - 2.0 * np.matmul(np.swapaxes(f[:-1], 1, 2), f[1:])   # (M-1, 8 from, 8 to)
-    cost = np.where(valid[1:, None, :], cost, np.inf)
-    maps = np.empty((f.shape[0], 8), dtype=np.intp)
+    maps = np.empty((m, 8), dtype=np.intp)
     maps[0] = np.arange(8)
-    maps[1:] = np.argmin(cost, axis=2)
-    if np.all(maps[:, c0] == c0):           # the common case: the path stays on one branch
-        return np.full(f.shape[0], c0)
+    maps[1:] = np.argmin(np.where(valid[1:, None, :], cost, np.inf), axis=2)
     shift = 1
-    while shift < maps.shape[0]:
+    while shift < m:
         maps[shift:] = np.take_along_axis(maps[shift:], maps[:-shift], axis=1)   # right side is built first
         shift *= 2
     return maps[:, c0]
@@ -386,54 +411,47 @@ def _unwrap_into_limits(q, q_prev, lower, upper, multi_turn):
     steps = _wrap(np.diff(np.vstack([q_prev[turns], q[:, turns]]), axis=0))
     path = q_prev[turns] + np.cumsum(steps, axis=0)
     lo, hi = lower[turns], upper[turns]
-    fixed = np.where(path > hi, hi - np.mod(hi - path, _TWO_PI), path)
-    fixed = np.where(fixed < lo, lo + np.mod(fixed - lo, _TWO_PI), fixed)
+    fixed = np.where(path > hi + _LIMIT_SLACK, hi - np.mod(hi - path, _TWO_PI), path)
+    fixed = np.where(fixed < lo - _LIMIT_SLACK, lo + np.mod(fixed - lo, _TWO_PI), fixed)
+    fixed = np.clip(fixed, lo, hi)                 # a rounding error beyond a limit is the limit
     q[:, turns] = fixed
     return q, np.any(np.abs(fixed - path) > 1.0, axis=1)
 
 
 def _residuals(dh_table, tool, q, positions, rotations):
     """Position (m) and orientation (rad) error of the forward kinematics of ``q`` with ``tool``."""
-    frames = forward_kinematics(dh_table, q).joint_frames[:, -1] @ tool
-    position = np.linalg.norm(frames[:, :3, 3] - positions, axis=1)
+    reached_rotation, reached_position = tip_poses(dh_table, q, tool)
+    position = np.sqrt(np.einsum("ni,ni->n", reached_position - positions, reached_position - positions))
     # 2 arcsin(|R_a - R_b|_F / sqrt 8) is the rotation angle, accurate near zero (arccos of the trace is not).
-    gap = np.linalg.norm((frames[:, :3, :3] - rotations).reshape(len(q), 9), axis=1)
-    return position, 2.0 * np.arcsin(np.minimum(gap / np.sqrt(8.0), 1.0))
+    gap = (reached_rotation - rotations).reshape(len(q), 9)
+    return position, 2.0 * np.arcsin(np.minimum(np.sqrt(np.einsum("ni,ni->n", gap, gap) / 8.0), 1.0))
 
 
 def _all_branches(positions, rotations, q_prev, tool, dh_table, geometry):
-    """Every branch of every waypoint, with what the branch choice needs.
+    """Every branch of every waypoint on the grid of :func:`_candidates`.
 
-    Returns ``q_branches`` (six (N, 8) arrays, rad; single-turn joints at
-    their in-limit representative), ``features`` (N, k, 8) and ``first`` (k,)
-    (see :func:`_choose_branches`), ``reach`` (N, 8), ``valid`` (N, 8: reach
-    and within the limits) and ``singular`` (N, 8).
+    Returns ``joints`` (per joint: ``(q, cos, sin, multi_turn)``, q in rad
+    with single-turn joints at their in-limit representative; cos and sin
+    only for multi-turn joints), ``reach`` and ``valid`` (reach and within
+    the limits), each (N, 8), and ``singular`` (N, 8).
     """
     lower, upper, multi_turn = _limits(dh_table)
-    n = positions.shape[0]
     r6 = rotations @ tool[:3, :3].T
     wrist = positions - np.einsum("nij,j->ni", r6, tool[:3, 3])
-    theta, unit, reach, singular = _candidates(wrist, r6, geometry, q_prev)
-    offset = geometry["offset"]
-    q_branches, within = [], reach
-    features = np.empty((n, 6 + int(multi_turn.sum()), 8))      # see _choose_branches
-    first = np.empty(features.shape[1])
-    row = 0
-    for j in range(6):
-        q_j = theta[j] - offset[j]
+    candidates, reach, singular = _candidates(wrist, r6, geometry, q_prev)
+    joints, valid = [], reach
+    for j, ((theta, cos, sin), offset) in enumerate(zip(candidates, geometry["offset"])):
+        q = theta - offset if offset else theta
         if multi_turn[j]:
-            c, v = _unit(unit[j])
-            co, so = np.cos(offset[j]), np.sin(offset[j])               # (cos, sin) of q = theta - offset
-            features[:, row], features[:, row + 1] = c * co + v * so, v * co - c * so
-            first[row], first[row + 1] = np.cos(q_prev[j]), np.sin(q_prev[j])
-            row += 2
+            if offset:                                               # (cos, sin) of q = theta - offset
+                co, so = np.cos(offset), np.sin(offset)
+                cos, sin = cos * co + sin * so, sin * co - cos * so
+            joints.append((q, cos, sin, True))
         else:
-            q_j, ok = _representative(q_j, lower[j], upper[j])
-            within = within & ok
-            features[:, row], first[row] = q_j, q_prev[j]
-            row += 1
-        q_branches.append(q_j)
-    return q_branches, features, first, reach, within, singular
+            q, ok = _representative(q, lower[j], upper[j])
+            valid = valid & ok
+            joints.append((q, None, None, False))
+    return joints, _spread(reach), _spread(valid), _spread(singular)
 
 
 def kr210_ik(positions, rotations, q_prev=None, *, tool=None, dh_table: DHTable = KR210,
@@ -498,8 +516,7 @@ def kr210_ik(positions, rotations, q_prev=None, *, tool=None, dh_table: DHTable 
     positions, rotations, q_prev, tool = _check_inputs(positions, rotations, q_prev, tool, dh_table)
     lower, upper, multi_turn = _limits(dh_table)
     n = positions.shape[0]
-    q_branches, features, first, reach, valid, singular = _all_branches(positions, rotations, q_prev, tool,
-                                                                       dh_table, geometry)
+    joints, reach, valid, singular = _all_branches(positions, rotations, q_prev, tool, dh_table, geometry)
     n_solutions = valid.sum(axis=1)
     status = np.where(n_solutions > 0, "ok", np.where(reach.any(axis=1), "out_of_limits", "unreachable"))
     q = np.full((n, 6), np.nan)
@@ -509,9 +526,10 @@ def kr210_ik(positions, rotations, q_prev=None, *, tool=None, dh_table: DHTable 
     if rows.size == n:
         rows = slice(None)                   # every waypoint solved: views instead of copies
     if n_solutions.any():
-        chosen = _choose_branches(features[rows], valid[rows], first)
-        picked = np.stack([np.take_along_axis(q_j[rows], chosen[:, None], axis=1)[:, 0] for q_j in q_branches],
-                          axis=1)
+        solved = [(values[rows], None if c is None else c[rows], None if v is None else v[rows], multi)
+                  for values, c, v, multi in joints]
+        chosen = _choose_branches(solved, valid[rows], q_prev)
+        picked = np.stack([_at(values, chosen) for values, _, _, _ in solved], axis=1)
         q[rows], wrapped[rows] = _unwrap_into_limits(picked, q_prev, lower, upper, multi_turn)
         branch[rows] = chosen
     position_error = np.full(n, np.nan)
@@ -557,8 +575,8 @@ def kr210_ik_branches(positions, rotations, *, tool=None, dh_table: DHTable = KR
     geometry = _check_table(dh_table)
     positions, rotations, q_prev, tool = _check_inputs(positions, rotations, None, tool, dh_table)
     lower, upper, multi_turn = _limits(dh_table)
-    q_branches, _, _, reach, valid, _ = _all_branches(positions, rotations, q_prev, tool, dh_table, geometry)
-    q = np.stack(q_branches, axis=-1)
+    joints, reach, valid, _ = _all_branches(positions, rotations, q_prev, tool, dh_table, geometry)
+    q = np.stack([_spread(values) for values, _, _, _ in joints], axis=-1)
     turns = q[..., multi_turn]
     wrapped = _wrap(turns)
     lo, hi = lower[multi_turn], upper[multi_turn]

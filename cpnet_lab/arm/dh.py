@@ -26,7 +26,7 @@ from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import JointLimitError, KinematicsError
 from cpnet_lab.rng import make_rng
 
-__all__ = ["DHJoint", "DHTable", "FKResult", "dh_transform", "check_configuration", "forward_kinematics",
+__all__ = ["DHJoint", "DHTable", "FKResult", "dh_transform", "check_configuration", "forward_kinematics", "tip_poses",
            "geometric_jacobian", "manipulability", "sample_workspace", "ERRATA"]
 
 
@@ -416,6 +416,58 @@ def forward_kinematics(dh_table: DHTable, q, enforce_limits: bool = False) -> FK
         current = current @ link
         frames[..., i, :, :] = current
     return FKResult(end_effector=current @ dh_table.tool, joint_frames=frames)
+
+
+def tip_poses(dh_table: DHTable, q, tool=None) -> tuple:
+    """End-effector rotations and positions of many configurations, without the joint frames.
+
+    The same chain as :func:`forward_kinematics` (eq. 2), applied to the
+    columns of the running rotation, so a large batch costs a few array
+    operations per joint.
+
+    Parameters
+    ----------
+    dh_table : DHTable
+    q : array_like, shape (N, nq)
+        Joint angles, rad.
+    tool : array_like, shape (4, 4), optional
+        Transform from the last joint frame to the end effector; default
+        ``dh_table.tool``.
+
+    Returns
+    -------
+    rotations : numpy.ndarray, shape (N, 3, 3)
+    positions : numpy.ndarray, shape (N, 3), m
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from cpnet_lab.arm import KR210, forward_kinematics, tip_poses
+    >>> q = np.random.default_rng(0).uniform(KR210.lower, KR210.upper, size=(3, 6))
+    >>> rotations, positions = tip_poses(KR210, q)
+    >>> bool(np.allclose(positions, forward_kinematics(KR210, q).position, atol=1e-14))
+    True
+    """
+    q = check_configuration(dh_table, q)
+    if q.ndim != 2:
+        raise KinematicsError(f"{dh_table.name}: tip_poses needs joint angles q of shape (N, {dh_table.nq}), "
+                              f"got shape {q.shape}")
+    tool = dh_table.tool if tool is None else as_float_array(tool, "tip_poses: tool", shape=(4, 4),
+                                                             error=KinematicsError)
+    n = q.shape[0]
+    theta = q + np.array([j.theta_offset for j in dh_table.joints])
+    cos, sin = np.cos(theta), np.sin(theta)
+    x, y, z = (np.broadcast_to(np.eye(3)[k], (n, 3)) for k in range(3))   # columns of the running rotation
+    p = np.zeros((n, 3))
+    for i, joint in enumerate(dh_table.joints):
+        ca, sa = np.cos(joint.alpha_prev), np.sin(joint.alpha_prev)
+        p = p + joint.a_prev * x                                           # Trans_x(a)
+        y, z = ca * y + sa * z, ca * z - sa * y                            # Rot_x(alpha)
+        c, s = cos[:, i, None], sin[:, i, None]
+        x, y = c * x + s * y, c * y - s * x                                # Rot_z(theta)
+        p = p + joint.d * z                                                # Trans_z(d)
+    rotation = np.stack([x, y, z], axis=-1)
+    return rotation @ tool[:3, :3], p + rotation @ tool[:3, 3]
 
 
 def geometric_jacobian(dh_table: DHTable, q) -> np.ndarray:

@@ -16,13 +16,13 @@ True
 from __future__ import annotations
 
 from cpnet_lab.arm.arms import FOREARM_LENGTH, HAND_LENGTH, HUMAN_ARM, KR210, SUBJECT_STATURE, UPPER_ARM_LENGTH
-from cpnet_lab.arm.dh import (DHJoint, DHTable, FKResult, check_configuration, dh_transform, forward_kinematics,
+from cpnet_lab.arm.dh import (DHJoint, DHTable, FKResult, check_configuration, dh_transform, forward_kinematics, tip_poses,
                               geometric_jacobian, manipulability, sample_workspace)
 from cpnet_lab.arm.ik import IKResult, solve_ik, solve_ik_numpy
 from cpnet_lab.arm.closed_form import BRANCH_NAMES, KR210IKResult, kr210_ik, kr210_ik_branches
 from cpnet_lab.arm.model import build_model, end_effector_frame_id, pinocchio_agreement
 
-__all__ = ["DHJoint", "DHTable", "FKResult", "dh_transform", "check_configuration", "forward_kinematics",
+__all__ = ["DHJoint", "DHTable", "FKResult", "dh_transform", "check_configuration", "forward_kinematics", "tip_poses",
            "geometric_jacobian", "manipulability", "sample_workspace", "build_model", "end_effector_frame_id",
            "pinocchio_agreement", "IKResult", "solve_ik", "solve_ik_numpy", "KR210IKResult", "kr210_ik", "kr210_ik_branches", "BRANCH_NAMES",
            "HUMAN_ARM", "KR210", "SUBJECT_STATURE", "UPPER_ARM_LENGTH", "FOREARM_LENGTH", "HAND_LENGTH"]
