@@ -35,6 +35,10 @@ In the project venv the comparison is skipped and the import error printed.
 
 from __future__ import annotations
 
+import os
+import statistics
+import time
+
 import numpy as np
 
 from common import append_results, summary, time_calls  # benchmarks/common.py, beside this script
@@ -93,7 +97,7 @@ def compare_rtb(poses, q_start, per_waypoint_ours):
     error = float(np.linalg.norm(forward_kinematics(KR210, q_rtb).position - subset[:, :3, 3], axis=1).max())
     per_waypoint = stats["median"] / len(subset)
     row = [f"roboticstoolbox {rtb.__version__} ikine_LM ({len(subset)} poses)", stats["median"], stats["worst"],
-           int(ok.sum()), error, error, float("nan")]
+           float("nan"), int(ok.sum()), error, error, float("nan")]
     note = (f"roboticstoolbox KR210 (RevoluteMDH, FK within {fk_gap:.1e} of ours at 5 random configurations): "
             f"ikine_LM on the first {len(subset)} poses, warm-started, {1e6 * per_waypoint:.0f} us per waypoint "
             f"median vs {1e6 * per_waypoint_ours:.1f} us for solve_ik ({per_waypoint / per_waypoint_ours:.0f}x).")
@@ -113,18 +117,29 @@ def kr210_arc_path(n: int = N_WAYPOINTS):
     return q_start, poses
 
 
+def cpu_median(function, repeat: int) -> float:
+    """Median CPU seconds of this process per call: on a shared machine, time spent waiting for a core is left out."""
+    samples = []
+    for _ in range(repeat):
+        start = time.process_time()
+        function()
+        samples.append(time.process_time() - start)
+    return statistics.median(samples)
+
+
 def closed_form_rows(poses, q_start):
     """Rows of the closed form with and without its forward-kinematics residual check; (rows, stats, result)."""
     positions, rotations = poses[:, :3, 3].copy(), poses[:, :3, :3].copy()
     rows, stats = [], {}
     for label, check in (("kr210_ik (closed form, FK residual check)", True), ("kr210_ik (closed form, no check)", False)):
         result = kr210_ik(positions, rotations, q_prev=q_start, check=check)
-        samples = time_calls(lambda: kr210_ik(positions, rotations, q_prev=q_start, check=check),
-                             repeat=CLOSED_FORM_REPEATS)
-        stats[check] = summary(samples)
+        call = lambda: kr210_ik(positions, rotations, q_prev=q_start, check=check)  # noqa: E731
+        stats[check] = summary(time_calls(call, repeat=CLOSED_FORM_REPEATS))
+        stats[check]["cpu"] = cpu_median(call, CLOSED_FORM_REPEATS)
         error = float(np.linalg.norm(forward_kinematics(KR210, result.q).position - poses[:, :3, 3], axis=1).max())
-        rows.append([label, stats[check]["median"], stats[check]["worst"], int(result.reachable.sum()),
-                     float(np.nanmax(result.position_error)) if check else float("nan"), error, 0.0])
+        rows.append([label, stats[check]["median"], stats[check]["worst"], stats[check]["cpu"],
+                     int(result.reachable.sum()), float(np.nanmax(result.position_error)) if check else float("nan"),
+                     error, 0.0])
         if check:
             checked = result
     return rows, stats, checked
@@ -137,15 +152,16 @@ def main() -> int:
     ours = solve_ik(model, poses, q0=q_start)
     samples = time_calls(lambda: solve_ik(model, poses, q0=q_start), repeat=7)
     stats = summary(samples)
+    stats["cpu"] = cpu_median(lambda: solve_ik(model, poses, q0=q_start), 3)
     reached = forward_kinematics(KR210, ours.q).position
     check = float(np.linalg.norm(reached - poses[:, :3, 3], axis=1).max())
-    rows.append(["solve_ik (Pinocchio DLS)", stats["median"], stats["worst"], int(ours.converged.sum()),
+    rows.append(["solve_ik (Pinocchio DLS)", stats["median"], stats["worst"], stats["cpu"], int(ours.converged.sum()),
                  float(ours.position_error.max()), check, float(ours.iterations.mean())])
 
     baseline = solve_ik_numpy(KR210, poses, q0=q_start)
     base_samples = time_calls(lambda: solve_ik_numpy(KR210, poses, q0=q_start), repeat=3)
     base_stats = summary(base_samples)
-    rows.append(["solve_ik_numpy (plain NumPy DLS)", base_stats["median"], base_stats["worst"],
+    rows.append(["solve_ik_numpy (plain NumPy DLS)", base_stats["median"], base_stats["worst"], float("nan"),
                  int(baseline.converged.sum()), float(baseline.position_error.max()),
                  float(np.linalg.norm(forward_kinematics(KR210, baseline.q).position - poses[:, :3, 3], axis=1).max()),
                  float(baseline.iterations.mean())])
@@ -156,7 +172,8 @@ def main() -> int:
     print(rtb_note)
 
     agreement = float(np.abs(closed.q - ours.q).max())
-    closed_fk = rows[0][5]
+    closed_fk = rows[0][6]
+    load = os.getloadavg()[0]
     met_dls = stats["median"] <= GOAL_SECONDS and check <= GOAL_ERROR and ours.all_converged
     closed_median = closed_stats[True]["median"]
     met_closed = (closed_median <= GOAL_CLOSED_FORM_SECONDS and closed_fk <= GOAL_CLOSED_FORM_ERROR
@@ -167,15 +184,18 @@ def main() -> int:
              f"Closed form goal: median <= {1e3 * GOAL_CLOSED_FORM_SECONDS:g} ms with the FK residual check, "
              f"max position error <= {GOAL_CLOSED_FORM_ERROR:g} m: {verdict} (median "
              f"{1e3 * closed_median:.2f} ms with check, {1e3 * closed_stats[False]['median']:.2f} ms without, best "
-             f"{1e3 * closed_stats[True]['best']:.2f} ms, over {CLOSED_FORM_REPEATS} repeats); "
-             f"{stats['median'] / closed_median:.0f}x faster than solve_ik, whose solution it matches to "
+             f"{1e3 * closed_stats[True]['best']:.2f} ms, CPU median {1e3 * closed_stats[True]['cpu']:.2f} ms, over "
+             f"{CLOSED_FORM_REPEATS} repeats); {stats['median'] / closed_median:.0f}x faster than solve_ik in wall "
+             f"time and {stats['cpu'] / closed_stats[True]['cpu']:.0f}x in CPU time, whose solution it matches to "
              f"{agreement:.1e} rad; {closed.branch_switches.size} branch switches. "
              f"DLS goal: <= {GOAL_SECONDS} s total, max position error <= {GOAL_ERROR:g} m: "
              f"{'MET' if met_dls else 'MISSED'} (median {stats['median']:.3f} s; "
              f"{base_stats['median'] / stats['median']:.1f}x faster than plain NumPy). "
-             f"'FK check' recomputes the error with cpnet_lab's own D-H FK. {rtb_note}")
+             f"'FK check' recomputes the error with cpnet_lab's own D-H FK; 'CPU (s)' is this process's CPU time "
+             f"per call (median). 1-minute load average at the end of the run: {load:.1f} on "
+             f"{os.cpu_count()} cores. {rtb_note}")
     append_results("Inverse kinematics: 4,000 KR210 waypoints, closed form and DLS",
-                   ["solver", "median (s)", "worst (s)", "converged", "max pos. error (m)",
+                   ["solver", "median (s)", "worst (s)", "CPU (s)", "converged", "max pos. error (m)",
                     "FK check (m)", "mean iterations"], rows, notes)
     return 0 if (met_dls and met_closed) else 1
 

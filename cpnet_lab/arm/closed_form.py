@@ -169,9 +169,12 @@ def _check_table(dh_table) -> dict:
 
 def _check_rigid(matrix: np.ndarray, name: str) -> None:
     """Raise unless every (N, 3, 3) block is a rotation matrix (orthonormal within 1e-6, det +1)."""
-    gram = np.matmul(np.swapaxes(matrix, 1, 2), matrix) - np.eye(3)
-    ortho = np.abs(gram.reshape(len(matrix), 9)).max(axis=1)
-    det = np.einsum("ni,ni->n", np.cross(matrix[:, :, 0], matrix[:, :, 1]), matrix[:, :, 2])
+    x, y, z = matrix[:, :, 0], matrix[:, :, 1], matrix[:, :, 2]
+    dot = lambda a, b: np.einsum("ni,ni->n", a, b)                               # noqa: E731
+    ortho = np.max(np.abs([dot(x, x) - 1.0, dot(y, y) - 1.0, dot(z, z) - 1.0, dot(x, y), dot(x, z), dot(y, z)]),
+                   axis=0)
+    det = ((x[:, 1] * y[:, 2] - x[:, 2] * y[:, 1]) * z[:, 0] + (x[:, 2] * y[:, 0] - x[:, 0] * y[:, 2]) * z[:, 1]
+           + (x[:, 0] * y[:, 1] - x[:, 1] * y[:, 0]) * z[:, 2])
     bad = np.flatnonzero((ortho > 1e-6) | (det < 0))
     if bad.size:
         raise KinematicsError(f"kr210_ik: {name} at waypoint(s) {bad[:10].tolist()}"
@@ -284,14 +287,18 @@ def _candidates(wrist, r6, geometry, q_ref):
     c2, s2 = big_x / scale, big_y / scale
     c23, s23 = c2 * c3 - s2 * s3, s2 * c3 + c2 * s3
     # q4..q6: z-x-z decomposition of R_3^6 = R_0^3^T R_6, R_0^3 = Rz(theta1) Rx(-pi/2) Rz(theta2 + theta3).
-    # Entry (i, k) is column i of R_0^3 dotted with column k of R_6; u, v: R_6's rows turned by -q1.
-    u = (c1[:, :, None] * r6[:, None, 0, :] + s1[:, :, None] * r6[:, None, 1, :])[:, :, None, :]   # (N, 2, 1, 3)
-    v22 = -s1 * r6[:, None, 0, 2] + c1 * r6[:, None, 1, 2]                                          # (N, 2)
-    z = r6[:, None, None, 2, :]
-    row0 = c23[..., None] * u - s23[..., None] * z                                               # (N, 2, 2, 3)
-    row1 = -s23[..., None] * u - c23[..., None] * z
-    r36 = {(0, 0): row0[..., 0], (0, 1): row0[..., 1], (0, 2): row0[..., 2], (1, 0): row1[..., 0],
-           (1, 1): row1[..., 1], (1, 2): row1[..., 2], (2, 2): np.broadcast_to(v22[:, :, None], c23.shape)}
+    # Entry (i, k) is column i of R_0^3 dotted with column k of R_6; u_k: column k of R_6 turned by -q1.
+    def u(k):
+        return (c1 * r6[:, None, 0, k] + s1 * r6[:, None, 1, k])[:, :, None]
+
+    def row0(k):
+        return c23 * u(k) - s23 * r6[:, None, None, 2, k]
+
+    def row1(k):
+        return -s23 * u(k) - c23 * r6[:, None, None, 2, k]
+
+    r36 = {(0, 2): row0(2), (1, 0): row1(0), (1, 1): row1(1), (1, 2): row1(2),
+           (2, 2): np.broadcast_to((-s1 * r6[:, None, 0, 2] + c1 * r6[:, None, 1, 2])[:, :, None], c23.shape)}
     s5 = _norm2(r36[0, 2], r36[2, 2])
     c5 = r36[1, 2]
     theta5 = np.arctan2(s5, c5)
@@ -302,17 +309,17 @@ def _candidates(wrist, r6, geometry, q_ref):
     theta6, c6, s6 = np.arctan2(-r36[1, 1], r36[1, 0]), r36[1, 0] / safe5, -r36[1, 1] / safe5
     if wrist_singular.any():
         # Only q4 + q6 (q5 = 0) or q6 - q4 (q5 = pi) is determined: q4 is held, q6 follows.
-        sum6 = np.where(c5 > 0, np.arctan2(-r36[0, 1], r36[0, 0]) - theta4,
-                        np.arctan2(r36[0, 1], -r36[0, 0]) + theta4)
+        r00, r01 = row0(0), row0(1)
+        sum6 = np.where(c5 > 0, np.arctan2(-r01, r00) - theta4, np.arctan2(r01, -r00) + theta4)
         theta6 = np.where(wrist_singular, sum6, theta6)
         c6, s6 = np.where(wrist_singular, np.cos(theta6), c6), np.where(wrist_singular, np.sin(theta6), s6)
-    flip = lambda a, b: np.stack([a, b], axis=-1)                              # noqa: E731  (w axis last)
+    turn, sign = np.array([0.0, np.pi]), np.array([1.0, -1.0])                  # along the wrist axis
     joints = [(theta1[:, :, None, None], c1[:, :, None, None], s1[:, :, None, None]),
               (theta2[..., None], c2[..., None], s2[..., None]),
               (theta3[..., None], c3[..., None], s3[..., None]),
-              (flip(theta4, theta4 + np.pi), flip(c4, -c4), flip(s4, -s4)),
-              (flip(theta5, -theta5), c5[..., None], flip(s5, -s5)),
-              (flip(theta6, theta6 + np.pi), flip(c6, -c6), flip(s6, -s6))]
+              (theta4[..., None] + turn, c4[..., None] * sign, s4[..., None] * sign),
+              (theta5[..., None] * sign, c5[..., None], s5[..., None] * sign),
+              (theta6[..., None] + turn, c6[..., None] * sign, s6[..., None] * sign)]
     return joints, reach[:, :, None, None], (on_axis[:, None, None] | wrist_singular)[..., None]
 
 
