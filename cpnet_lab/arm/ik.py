@@ -11,6 +11,7 @@ any table) and can refine its answer.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -248,6 +249,49 @@ def _run_path(targets, full_pose, q0, lower, upper, attempt, max_iterations, res
     return q, converged, pos_err, rot_err, iterations, restarted
 
 
+def _iterate(q, cap, evaluate, jacobian, step):
+    """Newton iterations of one waypoint from ``q``: (q, converged, position error, rotation error, iterations).
+
+    ``evaluate(q)`` gives ``(error vector, position error m, rotation error
+    rad or NaN, converged)``, ``jacobian(q)`` the matching Jacobian and
+    ``step(q, jac, err)`` the next configuration (None when stalled).  At most
+    ``cap`` steps; without convergence the best configuration seen is
+    returned.
+    """
+    q = q.copy()
+    best = None
+    for it in range(cap + 1):
+        err, e_pos, e_rot, ok = evaluate(q)
+        score = e_pos + (0.0 if np.isnan(e_rot) else e_rot)
+        if best is None or score < best[3]:
+            best = (q.copy(), e_pos, e_rot, score)
+        if ok or it == cap:
+            break
+        q_next = step(q, jacobian(q), err)
+        if q_next is None:
+            break
+        q = q_next
+    if ok:
+        return q, True, e_pos, e_rot, it
+    return best[0], False, best[1], best[2], it
+
+
+def _damped_step(q, jac, err, damping_eye, max_step, lower, upper, solve):
+    """One damped-least-squares step ``J^T (J J^T + lambda I)^{-1} e``, ``lambda = damping + e.e / 2``.
+
+    The step is scaled so no joint moves more than ``max_step`` rad and
+    projected onto the joint limits.  Returns the next configuration, or
+    None when it does not move (stalled at a limit or a local minimum).
+    """
+    lam = damping_eye + (0.5 * float(err @ err)) * np.eye(len(err))
+    dq = jac.T @ solve(jac @ jac.T + lam, err)
+    biggest = float(np.abs(dq).max())
+    if biggest > max_step:
+        dq *= max_step / biggest
+    q_next = np.clip(q + dq, lower, upper)
+    return None if float(np.abs(q_next - q).max()) < 1e-15 else q_next
+
+
 def solve_ik(model, targets, q0=None, *, frame=None, max_iterations: int = 100, tol: float = 1e-9,
              damping: float = 1e-6, max_step: float = 0.5, restarts: int = 3,
              warm_start: str = "extrapolate", seed=None) -> IKResult:
@@ -351,44 +395,30 @@ def solve_ik(model, targets, q0=None, *, frame=None, max_iterations: int = 100, 
     eye_m = np.eye(6 if full_pose else 3)
     poses = [pin.SE3(t[:3, :3].copy(), t[:3, 3].copy()) for t in targets] if full_pose else None
 
+    step = functools.partial(_damped_step, damping_eye=damping * eye_m, max_step=max_step, lower=lower,
+                             upper=upper, solve=lambda a, b: eigenpy.LLT(a).solve(b))
+
     def attempt(k, q, cap):
-        target = targets[k]
-        q = q.copy()
-        best = None
-        for it in range(cap + 1):
+        state = {}
+
+        def evaluate(q):
             pin.framesForwardKinematics(model, data, q)
             current = data.oMf[frame_id]
             if full_pose:
-                i_m_d = current.actInv(poses[k])
+                state["i_m_d"] = i_m_d = current.actInv(poses[k])
                 err = pin.log6(i_m_d).vector
-                e_pos = float(np.linalg.norm(i_m_d.translation))
-                e_rot = float(np.linalg.norm(err[3:]))
-                ok = e_pos <= tol and e_rot <= tol
-            else:
-                err = target - current.translation
-                e_pos = float(np.sqrt(err @ err))
-                e_rot = float("nan")
-                ok = e_pos <= tol
-            if best is None or e_pos + (0.0 if not full_pose else e_rot) < best[3]:
-                best = (q.copy(), e_pos, e_rot, e_pos + (0.0 if not full_pose else e_rot))
-            if ok or it == cap:
-                break
+                e_pos, e_rot = float(np.linalg.norm(i_m_d.translation)), float(np.linalg.norm(err[3:]))
+                return err, e_pos, e_rot, e_pos <= tol and e_rot <= tol
+            err = targets[k] - current.translation
+            e_pos = float(np.sqrt(err @ err))
+            return err, e_pos, float("nan"), e_pos <= tol
+
+        def jacobian(q):
             if full_pose:
-                jac = pin.Jlog6(i_m_d.inverse()) @ pin.computeFrameJacobian(model, data, q, frame_id, LOCAL)
-            else:
-                jac = pin.computeFrameJacobian(model, data, q, frame_id, WORLD_ALIGNED)[:3]
-            lam = damping + 0.5 * float(err @ err)
-            dq = jac.T @ eigenpy.LLT(jac @ jac.T + lam * eye_m).solve(err)
-            biggest = float(np.abs(dq).max())
-            if biggest > max_step:
-                dq *= max_step / biggest
-            q_next = np.minimum(np.maximum(q + dq, lower), upper)
-            if float(np.abs(q_next - q).max()) < 1e-15:  # stalled (at a limit or a local minimum)
-                break
-            q = q_next
-        if ok:
-            return q, True, e_pos, e_rot, it
-        return best[0], False, best[1], best[2], it
+                return pin.Jlog6(state["i_m_d"].inverse()) @ pin.computeFrameJacobian(model, data, q, frame_id, LOCAL)
+            return pin.computeFrameJacobian(model, data, q, frame_id, WORLD_ALIGNED)[:3]
+
+        return _iterate(q, cap, evaluate, jacobian, step)
 
     arrays = _run_path(targets, full_pose, q0, lower, upper, attempt, int(max_iterations),
                        int(restarts), warm_start, seed)
@@ -433,41 +463,27 @@ def solve_ik_numpy(dh_table: DHTable, targets, q0=None, *, max_iterations: int =
     q0 = _check_q0(q0, lower, upper, dh_table.nq, dh_table.name)
     eye_m = np.eye(6 if full_pose else 3)
 
+    step = functools.partial(_damped_step, damping_eye=damping * eye_m, max_step=max_step, lower=lower,
+                             upper=upper, solve=np.linalg.solve)
+
     def attempt(k, q, cap):
         target = targets[k]
-        q = q.copy()
-        best = None
-        for it in range(cap + 1):
-            fk = forward_kinematics(dh_table, q)
-            pose = fk.end_effector
+
+        def evaluate(q):
+            pose = forward_kinematics(dh_table, q).end_effector
             if full_pose:
                 err = np.concatenate([target[:3, 3] - pose[:3, 3], _rotation_log(target[:3, :3] @ pose[:3, :3].T)])
                 e_pos, e_rot = float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
-                ok = e_pos <= tol and e_rot <= tol
-            else:
-                err = target - pose[:3, 3]
-                e_pos, e_rot = float(np.linalg.norm(err)), float("nan")
-                ok = e_pos <= tol
-            score = e_pos + (e_rot if full_pose else 0.0)
-            if best is None or score < best[3]:
-                best = (q.copy(), e_pos, e_rot, score)
-            if ok or it == cap:
-                break
+                return err, e_pos, e_rot, e_pos <= tol and e_rot <= tol
+            err = target - pose[:3, 3]
+            e_pos = float(np.linalg.norm(err))
+            return err, e_pos, float("nan"), e_pos <= tol
+
+        def jacobian(q):
             jac = geometric_jacobian(dh_table, q)
-            if not full_pose:
-                jac = jac[:3]
-            lam = damping + 0.5 * float(err @ err)
-            dq = jac.T @ np.linalg.solve(jac @ jac.T + lam * eye_m, err)
-            biggest = float(np.abs(dq).max())
-            if biggest > max_step:
-                dq *= max_step / biggest
-            q_next = np.clip(q + dq, lower, upper)
-            if float(np.abs(q_next - q).max()) < 1e-15:
-                break
-            q = q_next
-        if ok:
-            return q, True, e_pos, e_rot, it
-        return best[0], False, best[1], best[2], it
+            return jac if full_pose else jac[:3]
+
+        return _iterate(q, cap, evaluate, jacobian, step)
 
     arrays = _run_path(targets, full_pose, q0, lower, upper, attempt, int(max_iterations),
                        int(restarts), warm_start, seed)
