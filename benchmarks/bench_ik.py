@@ -145,10 +145,26 @@ def closed_form_rows(poses, q_start):
     return rows, stats, checked
 
 
+def random_pose_row(n: int = N_WAYPOINTS):
+    """The closed form on n unrelated random poses: the branch changes often, so the 8 x 8 prefix scan runs."""
+    q = np.random.default_rng(1).uniform(KR210.lower, KR210.upper, size=(n, KR210.nq))
+    pose = forward_kinematics(KR210, q).end_effector
+    positions, rotations = pose[:, :3, 3].copy(), pose[:, :3, :3].copy()
+    result = kr210_ik(positions, rotations)
+    call = lambda: kr210_ik(positions, rotations)  # noqa: E731
+    stats = summary(time_calls(call, repeat=CLOSED_FORM_REPEATS))
+    error = float(np.linalg.norm(forward_kinematics(KR210, result.q).position - positions, axis=1).max())
+    row = [f"kr210_ik, {n} random poses ({result.branch_switches.size} branch switches)", stats["median"],
+           stats["worst"], cpu_median(call, CLOSED_FORM_REPEATS), int(result.reachable.sum()),
+           float(np.nanmax(result.position_error)), error, 0.0]
+    return row
+
+
 def main() -> int:
     q_start, poses = kr210_arc_path()
     model = build_model(KR210)
     rows, closed_stats, closed = closed_form_rows(poses, q_start)
+    rows.append(random_pose_row())
     ours = solve_ik(model, poses, q0=q_start)
     samples = time_calls(lambda: solve_ik(model, poses, q0=q_start), repeat=7)
     stats = summary(samples)

@@ -409,3 +409,16 @@ def test_tool_and_other_kr210_type_tables():
     result = kr210_ik(positions, rotations, dh_table=variant)
     pos, rot = _fk_errors(result.q, positions, rotations, variant)
     assert result.all_reachable and pos.max() <= 1e-9 and rot.max() <= 1e-7
+
+
+def test_wrist_centre_on_the_base_axis_holds_q1():
+    rotation = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])   # gripper z along +x
+    wrist_centre = np.array([0.0, 0.0, 2.5])
+    position = wrist_centre + KR210.tool[2, 3] * rotation[:, 2]
+    q_prev = np.array([0.7, 0.0, 0.0, 0.0, 0.5, 0.0])
+    result = kr210_ik(position, rotation, q_prev=q_prev)
+    assert result.status[0] == "ok" and result.singular[0]
+    back = result.branch[0] >= 4                                     # q1 is free there: kept from q_prev
+    assert _wrapped_gap(result.q[0, 0], 0.7 + np.pi * back) < 1e-12
+    pos, rot = _fk_errors(result.q, position[None], rotation[None])
+    assert pos[0] <= 1e-9 and rot[0] <= 1e-7

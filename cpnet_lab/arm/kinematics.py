@@ -8,9 +8,10 @@ focused module (:mod:`~cpnet_lab.arm.dh`, :mod:`~cpnet_lab.arm.arms`,
 
 Examples
 --------
+>>> from cpnet_lab import arm
 >>> from cpnet_lab.arm import kinematics
->>> kinematics.forward_kinematics is __import__("cpnet_lab.arm", fromlist=["x"]).forward_kinematics
-True
+>>> kinematics.forward_kinematics is arm.forward_kinematics, kinematics.KR210 is arm.KR210
+(True, True)
 """
 
 from __future__ import annotations
