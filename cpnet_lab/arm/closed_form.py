@@ -243,19 +243,14 @@ def _held_angle(theta, cos, sin, hold, first):
     return theta, np.where(hold, np.cos(theta), cos), np.where(hold, np.sin(theta), sin)
 
 
-def _candidates(wrist, r6, geometry, q_ref):
-    """All eight branches of every waypoint, as D–H angles (offsets included).
+def _arm(wrist, geometry, q_ref):
+    """q1..q3 of the four (shoulder, elbow) branches from the wrist centres ``wrist`` (N, 3).
 
-    The branches form a grid (N, shoulder, elbow, wrist): the code is
-    ``4 s + 2 e + w``, and a joint's values have size 1 along the axes it
-    does not depend on (q1 is (N, 2, 1, 1), q2 and q3 (N, 2, 2, 1)).
-    Returns ``joints`` (per joint: angle, cosine, sine on that grid),
-    ``reach`` (N, 2, 1, 1) and ``singular`` (N, 2, 2, 1).  The wrist flip is
-    ``(q4 + pi, -q5, q6 + pi)``.  Cosines and sines come from the geometry
-    (ratios of lengths), not from trigonometric calls on the angles.
+    Returns ``(theta, cos, sin)`` of q1 (N, 2) and of q2, q3 (N, 2, 2), the
+    reach mask (N, 2) and the shoulder-singular mask (N,) (wrist centre on
+    the q1 axis, where q1 is held from the previous waypoint).
     """
     d1, a1, a2, a3, d4 = (geometry[k] for k in ("d1", "a1", "a2", "a3", "d4"))
-    n = wrist.shape[0]
     # q1: the base rotation that brings the wrist centre into the arm's plane, facing it or turned away.
     radius = _norm2(wrist[:, 0], wrist[:, 1])
     on_axis = radius < _SINGULAR
@@ -274,20 +269,29 @@ def _candidates(wrist, r6, geometry, q_ref):
     reach = np.abs(cos_elbow) <= 1.0 + _REACH_SLACK                             # (N, 2)
     ce = np.clip(cos_elbow, -1.0, 1.0)[:, :, None]
     se = np.sqrt(1.0 - ce * ce) * sign                                         # (N, 2, 2): up, down
-    elbow = np.arccos(ce) * sign
-    theta3 = elbow - np.arctan2(sin_phi, cos_phi)
+    theta3 = np.arccos(ce) * sign - np.arctan2(sin_phi, cos_phi)
     c3, s3 = ce * cos_phi + se * sin_phi, se * cos_phi - ce * sin_phi
     # q2: rotate the arm's (x, y) in frame 2 onto the wrist centre's (rho, height).
     x = a2 + a3 * c3 - d4 * s3
     y = a3 * s3 + d4 * c3
     r, h = rho[:, :, None], height[:, :, None]
     big_x, big_y = x * r + y * h, x * h - y * r
-    theta2 = np.arctan2(big_y, big_x)
     scale = np.maximum(_norm2(big_x, big_y), 1e-300)
-    c2, s2 = big_x / scale, big_y / scale
-    c23, s23 = c2 * c3 - s2 * s3, s2 * c3 + c2 * s3
-    # q4..q6: z-x-z decomposition of R_3^6 = R_0^3^T R_6, R_0^3 = Rz(theta1) Rx(-pi/2) Rz(theta2 + theta3).
-    # Entry (i, k) is column i of R_0^3 dotted with column k of R_6; u_k: column k of R_6 turned by -q1.
+    joints = ((theta1, c1, s1), (np.arctan2(big_y, big_x), big_x / scale, big_y / scale), (theta3, c3, s3))
+    return joints, reach, on_axis
+
+
+def _wrist(r6, shoulder, arm23, geometry, q_ref):
+    """q4..q6 (before the wrist flip) of the four (shoulder, elbow) branches, each ``(theta, cos, sin)`` (N, 2, 2).
+
+    A z-x-z decomposition of ``R_3^6 = R_0^3^T R_6`` with
+    ``R_0^3 = Rz(theta1) Rx(-pi/2) Rz(theta2 + theta3)``; ``shoulder`` is
+    (cos, sin) of q1 (N, 2), ``arm23`` (cos, sin) of q2 + q3 (N, 2, 2).  Also
+    returns the wrist-singular mask (sin q5 = 0, where q4 is held).
+    """
+    (c1, s1), (c23, s23) = shoulder, arm23
+
+    # Entry (i, k) of R_3^6: column i of R_0^3 dotted with column k of R_6; u(k): column k turned by -q1.
     def u(k):
         return (c1 * r6[:, None, 0, k] + s1 * r6[:, None, 1, k])[:, :, None]
 
@@ -297,29 +301,43 @@ def _candidates(wrist, r6, geometry, q_ref):
     def row1(k):
         return -s23 * u(k) - c23 * r6[:, None, None, 2, k]
 
-    r36 = {(0, 2): row0(2), (1, 0): row1(0), (1, 1): row1(1), (1, 2): row1(2),
-           (2, 2): np.broadcast_to((-s1 * r6[:, None, 0, 2] + c1 * r6[:, None, 1, 2])[:, :, None], c23.shape)}
-    s5 = _norm2(r36[0, 2], r36[2, 2])
-    c5 = r36[1, 2]
-    theta5 = np.arctan2(s5, c5)
-    wrist_singular = s5 < _SINGULAR
-    safe5 = np.where(wrist_singular, 1.0, s5)
-    theta4, c4, s4 = _held_angle(np.arctan2(r36[2, 2], -r36[0, 2]), -r36[0, 2] / safe5,
-                                 r36[2, 2] / safe5, wrist_singular, q_ref[3] + geometry["offset"][3])
-    theta6, c6, s6 = np.arctan2(-r36[1, 1], r36[1, 0]), r36[1, 0] / safe5, -r36[1, 1] / safe5
-    if wrist_singular.any():
+    r02, r10, r11, c5 = row0(2), row1(0), row1(1), row1(2)
+    r22 = np.broadcast_to((-s1 * r6[:, None, 0, 2] + c1 * r6[:, None, 1, 2])[:, :, None], c23.shape)
+    s5 = _norm2(r02, r22)
+    singular = s5 < _SINGULAR
+    safe5 = np.where(singular, 1.0, s5)
+    theta4, c4, s4 = _held_angle(np.arctan2(r22, -r02), -r02 / safe5, r22 / safe5, singular,
+                                 q_ref[3] + geometry["offset"][3])
+    theta6, c6, s6 = np.arctan2(-r11, r10), r10 / safe5, -r11 / safe5
+    if singular.any():
         # Only q4 + q6 (q5 = 0) or q6 - q4 (q5 = pi) is determined: q4 is held, q6 follows.
         r00, r01 = row0(0), row0(1)
-        sum6 = np.where(c5 > 0, np.arctan2(-r01, r00) - theta4, np.arctan2(r01, -r00) + theta4)
-        theta6 = np.where(wrist_singular, sum6, theta6)
-        c6, s6 = np.where(wrist_singular, np.cos(theta6), c6), np.where(wrist_singular, np.sin(theta6), s6)
+        theta6 = np.where(singular, np.where(c5 > 0, np.arctan2(-r01, r00) - theta4,
+                                             np.arctan2(r01, -r00) + theta4), theta6)
+        c6, s6 = np.where(singular, np.cos(theta6), c6), np.where(singular, np.sin(theta6), s6)
+    return ((theta4, c4, s4), (np.arctan2(s5, c5), c5, s5), (theta6, c6, s6)), singular
+
+
+def _candidates(wrist, r6, geometry, q_ref):
+    """All eight branches of every waypoint, as D–H angles (offsets included).
+
+    The branches form a grid (N, shoulder, elbow, wrist): the code is
+    ``4 s + 2 e + w``, and a joint's values have size 1 along the axes it
+    does not depend on (q1 is (N, 2, 1, 1), q2 and q3 (N, 2, 2, 1)).
+    Returns ``joints`` (per joint: angle, cosine, sine on that grid),
+    ``reach`` (N, 2, 1, 1) and ``singular`` (N, 2, 2, 1).  The wrist flip is
+    ``(q4 + pi, -q5, q6 + pi)``.  Cosines and sines come from the geometry
+    (ratios of lengths), not from trigonometric calls on the angles.
+    """
+    (q1, q2, q3), reach, on_axis = _arm(wrist, geometry, q_ref)
+    c23, s23 = q2[1] * q3[1] - q2[2] * q3[2], q2[2] * q3[1] + q2[1] * q3[2]
+    (q4, q5, q6), wrist_singular = _wrist(r6, q1[1:], (c23, s23), geometry, q_ref)
     turn, sign = np.array([0.0, np.pi]), np.array([1.0, -1.0])                  # along the wrist axis
-    joints = [(theta1[:, :, None, None], c1[:, :, None, None], s1[:, :, None, None]),
-              (theta2[..., None], c2[..., None], s2[..., None]),
-              (theta3[..., None], c3[..., None], s3[..., None]),
-              (theta4[..., None] + turn, c4[..., None] * sign, s4[..., None] * sign),
-              (theta5[..., None] * sign, c5[..., None], s5[..., None] * sign),
-              (theta6[..., None] + turn, c6[..., None] * sign, s6[..., None] * sign)]
+    joints = [tuple(v[:, :, None, None] for v in q1), tuple(v[..., None] for v in q2),
+              tuple(v[..., None] for v in q3),
+              (q4[0][..., None] + turn, q4[1][..., None] * sign, q4[2][..., None] * sign),
+              (q5[0][..., None] * sign, q5[1][..., None], q5[2][..., None] * sign),
+              (q6[0][..., None] + turn, q6[1][..., None] * sign, q6[2][..., None] * sign)]
     return joints, reach[:, :, None, None], (on_axis[:, None, None] | wrist_singular)[..., None]
 
 
@@ -521,32 +539,35 @@ def kr210_ik(positions, rotations, q_prev=None, *, tool=None, dh_table: DHTable 
         raise KinematicsError(f"kr210_ik: check must be True or False, got {check!r}")
     geometry = _check_table(dh_table)
     positions, rotations, q_prev, tool = _check_inputs(positions, rotations, q_prev, tool, dh_table)
-    lower, upper, multi_turn = _limits(dh_table)
     n = positions.shape[0]
     joints, reach, valid, singular = _all_branches(positions, rotations, q_prev, tool, dh_table, geometry)
     n_solutions = valid.sum(axis=1)
-    status = np.where(n_solutions > 0, "ok", np.where(reach.any(axis=1), "out_of_limits", "unreachable"))
-    q = np.full((n, 6), np.nan)
-    branch = np.full(n, -1)
-    wrapped = np.zeros(n, dtype=bool)
     rows = np.flatnonzero(n_solutions > 0)
-    if rows.size == n:
-        rows = slice(None)                   # every waypoint solved: views instead of copies
-    if n_solutions.any():
-        solved = [(values[rows], None if c is None else c[rows], None if v is None else v[rows], multi)
-                  for values, c, v, multi in joints]
-        chosen = _choose_branches(solved, valid[rows], q_prev)
-        picked = np.stack([_at(values, chosen) for values, _, _, _ in solved], axis=1)
-        q[rows], wrapped[rows] = _unwrap_into_limits(picked, q_prev, lower, upper, multi_turn)
-        branch[rows] = chosen
-    position_error = np.full(n, np.nan)
-    orientation_error = np.full(n, np.nan)
-    if check and n_solutions.any():
-        position_error[rows], orientation_error[rows] = _residuals(dh_table, tool, q[rows], positions[rows],
-                                                                   rotations[rows])
-    return KR210IKResult(q=q, reachable=n_solutions > 0, status=status, branch=branch, n_solutions=n_solutions,
-                         singular=singular[np.arange(n), np.maximum(branch, 0)] & (branch >= 0), wrapped=wrapped,
-                         position_error=position_error, orientation_error=orientation_error)
+    q, branch, wrapped = np.full((n, 6), np.nan), np.full(n, -1), np.zeros(n, dtype=bool)
+    position_error, orientation_error = np.full(n, np.nan), np.full(n, np.nan)
+    if rows.size:
+        rows = slice(None) if rows.size == n else rows          # every waypoint solved: views, not copies
+        q[rows], branch[rows], wrapped[rows] = _follow_path(joints, valid[rows], rows, q_prev, dh_table)
+        if check:
+            position_error[rows], orientation_error[rows] = _residuals(dh_table, tool, q[rows], positions[rows],
+                                                                       rotations[rows])
+    return KR210IKResult(
+        q=q, reachable=n_solutions > 0,
+        status=np.where(n_solutions > 0, "ok", np.where(reach.any(axis=1), "out_of_limits", "unreachable")),
+        branch=branch, n_solutions=n_solutions,
+        singular=singular[np.arange(n), np.maximum(branch, 0)] & (branch >= 0), wrapped=wrapped,
+        position_error=position_error, orientation_error=orientation_error)
+
+
+def _follow_path(joints, valid, rows, q_prev, dh_table):
+    """Configurations (M, 6), branch codes (M,) and wrap flags (M,) of the solvable waypoints ``rows``."""
+    lower, upper, multi_turn = _limits(dh_table)
+    solved = [(values[rows], None if c is None else c[rows], None if v is None else v[rows], multi)
+              for values, c, v, multi in joints]
+    chosen = _choose_branches(solved, valid, q_prev)
+    picked = np.stack([_at(values, chosen) for values, _, _, _ in solved], axis=1)
+    q, wrapped = _unwrap_into_limits(picked, q_prev, lower, upper, multi_turn)
+    return q, chosen, wrapped
 
 
 def kr210_ik_branches(positions, rotations, *, tool=None, dh_table: DHTable = KR210) -> tuple:
