@@ -35,7 +35,7 @@ import numpy as np
 
 from cpnet_lab._checks import as_float_array
 from cpnet_lab.arm.arms import KR210
-from cpnet_lab.arm.dh import DHTable, tip_poses
+from cpnet_lab.arm.dh import DHTable, _has_bool, tip_poses
 from cpnet_lab.errors import KinematicsError
 
 __all__ = ["KR210IKResult", "kr210_ik", "kr210_ik_branches", "BRANCH_NAMES", "STATUSES"]
@@ -184,6 +184,9 @@ def _check_rigid(matrix: np.ndarray, name: str) -> None:
 
 def _check_inputs(positions, rotations, q_prev, tool, dh_table):
     """Validated (positions (N, 3), rotations (N, 3, 3), q_prev (6,), tool (4, 4))."""
+    for name, value in (("positions", positions), ("rotations", rotations), ("tool", tool)):
+        if _has_bool(value):
+            raise KinematicsError(f"kr210_ik: {name} must be numbers, not booleans")
     positions = as_float_array(positions, "kr210_ik: positions", shape=[(3,), (None, 3)], error=KinematicsError)
     rotations = as_float_array(rotations, "kr210_ik: rotations", shape=[(3, 3), (None, 3, 3)],
                                error=KinematicsError)
