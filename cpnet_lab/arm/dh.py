@@ -459,13 +459,16 @@ def tip_poses(dh_table: DHTable, q, tool=None) -> tuple:
     cos, sin = np.cos(theta), np.sin(theta)
     x, y, z = (np.broadcast_to(np.eye(3)[k], (n, 3)) for k in range(3))   # columns of the running rotation
     p = np.zeros((n, 3))
-    for i, joint in enumerate(dh_table.joints):
-        ca, sa = np.cos(joint.alpha_prev), np.sin(joint.alpha_prev)
-        p = p + joint.a_prev * x                                           # Trans_x(a)
-        y, z = ca * y + sa * z, ca * z - sa * y                            # Rot_x(alpha)
+    for i, joint in enumerate(dh_table.joints):                          # zero parameters are skipped
+        if joint.a_prev:
+            p = p + joint.a_prev * x                                       # Trans_x(a)
+        if joint.alpha_prev:
+            ca, sa = np.cos(joint.alpha_prev), np.sin(joint.alpha_prev)
+            y, z = ca * y + sa * z, ca * z - sa * y                        # Rot_x(alpha)
         c, s = cos[:, i, None], sin[:, i, None]
         x, y = c * x + s * y, c * y - s * x                                # Rot_z(theta)
-        p = p + joint.d * z                                                # Trans_z(d)
+        if joint.d:
+            p = p + joint.d * z                                            # Trans_z(d)
     rotation = np.stack([x, y, z], axis=-1)
     return rotation @ tool[:3, :3], p + rotation @ tool[:3, 3]
 
