@@ -524,6 +524,16 @@ def kr210_ik(positions, rotations, q_prev=None, *, tool=None, dh_table: DHTable 
         waypoints), rotations that are not rotation matrices, ``q_prev`` not
         six finite angles, or a table that is not of the KR210's type.
 
+    Notes
+    -----
+    "Nearest" is the squared joint-space distance, with single-turn joints
+    (q2, q3, q5) as angles and multi-turn joints (q1, q4, q6: ranges of a
+    turn or more) by the chordal ``2 - 2 cos(dq)`` (dq² to fourth order).
+    At the wrist singularity (q5 = 0) only q4 + q6 is determined and q4 is
+    held from the previous waypoint; with the wrist centre on the q1 axis,
+    q1 is held.  Multi-turn joints move continuously along the path and
+    jump by 2 pi only where they would leave their limits (``wrapped``).
+
     Examples
     --------
     >>> import numpy as np
