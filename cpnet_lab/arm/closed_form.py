@@ -353,8 +353,10 @@ def _at(values: np.ndarray, codes) -> np.ndarray:
     """Values (M, S, E, W) of branch ``codes`` (an int or (M,) ints) at each of the M waypoints, shape (M,)."""
     codes = np.asarray(codes)
     index = [(codes >> 2) & 1, (codes >> 1) & 1, codes & 1]
-    index = [i if size == 2 else 0 for i, size in zip(index, values.shape[1:])]
-    return values[(np.arange(values.shape[0]),) + tuple(index)]
+    index = tuple(i if size == 2 else 0 for i, size in zip(index, values.shape[1:]))
+    if codes.ndim == 0:
+        return values[(slice(None),) + tuple(int(i) for i in index)]          # one branch: a view
+    return values[(np.arange(values.shape[0]),) + index]
 
 
 def _limits(dh_table):
