@@ -4,7 +4,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from cpnet_lab.arm import kinematics as kin
+from cpnet_lab import arm as kin
 from cpnet_lab.errors import CpnetLabError, JointLimitError, KinematicsError
 from cpnet_lab.rng import make_rng
 
@@ -168,9 +168,14 @@ def test_sample_workspace_is_seeded_and_bounded():
         kin.sample_workspace(kin.HUMAN_ARM, 0)
 
 
-def test_errata_are_declared():
-    keys = {e.key for e in kin.ERRATA}
-    assert "kinematics-eq1-top-right" in keys
+def test_errata_sit_in_the_modules_they_concern():
+    from cpnet_lab import errata
+
+    table = errata.table("arm")
+    assert table.loc["kinematics-eq1-top-right", "module"] == "arm.dh"
+    assert table.loc["kinematics-human-arm-dh", "module"] == "arm.arms"
+    assert table.loc["kinematics-wrist-end-effector", "module"] == "arm.arms"
+    assert errata.pipeline_modules()[0].startswith("arm")
 
 
 _ROW = {"alpha_prev": 0.0, "a_prev": 0.1, "d": 0.0}
@@ -255,3 +260,21 @@ def test_drawing_input_errors_are_named():
     with pytest.raises(InputError, match="joint angles q"):
         draw_arm(ax, kin.HUMAN_ARM, "abcdef")
     plt.close(fig)
+
+
+@pytest.mark.parametrize("table", [kin.HUMAN_ARM, kin.KR210])
+def test_tip_poses_equal_forward_kinematics(table):
+    q = make_rng(4).uniform(table.lower, table.upper, size=(200, table.nq))
+    rotations, positions = kin.tip_poses(table, q)
+    fk = kin.forward_kinematics(table, q)
+    np.testing.assert_allclose(positions, fk.position, atol=1e-14)
+    np.testing.assert_allclose(rotations, fk.end_effector[:, :3, :3], atol=1e-14)
+    tool = np.eye(4)
+    tool[:3, 3] = [0.1, -0.2, 0.05]
+    tool[:3, :3] = pin.rpy.rpyToMatrix(0.3, 0.2, -0.1)
+    rotations, positions = kin.tip_poses(table, q, tool)
+    expected = fk.joint_frames[:, -1] @ tool
+    np.testing.assert_allclose(positions, expected[:, :3, 3], atol=1e-14)
+    np.testing.assert_allclose(rotations, expected[:, :3, :3], atol=1e-14)
+    with pytest.raises(KinematicsError, match=r"shape \(N, 6\)"):
+        kin.tip_poses(table, q[0])
