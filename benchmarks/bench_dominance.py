@@ -30,7 +30,7 @@ import networkx as nx
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import append_results, time_calls  # noqa: E402
 
-from cpnet_lab.cpnet.network import random_cpnet  # noqa: E402
+from cpnet_lab.cpnet import random_cpnet  # noqa: E402
 from cpnet_lab.rng import make_rng  # noqa: E402
 
 SIZES = (10, 15, 20)

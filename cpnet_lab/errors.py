@@ -79,3 +79,10 @@ class PlanningError(InputError):
 
 class NotebookError(CpnetLabError):
     """A notebook does not follow the series' conventions."""
+
+
+class DominanceUndecided(CPNetError):
+    """A dominance query ran out of its budget (outcomes expanded or seconds) before an answer.
+
+    The message names the budget and the argument that raises it.
+    """

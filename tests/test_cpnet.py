@@ -11,7 +11,7 @@ import pytest
 
 import cpnet_lab
 from cpnet_lab import errata
-from cpnet_lab.cpnet.network import CPNet, random_cpnet
+from cpnet_lab.cpnet import CPNet, random_cpnet
 from cpnet_lab.rng import make_rng
 from cpnet_lab.errors import CPNetError, CyclicCPNetError, DataFileError
 

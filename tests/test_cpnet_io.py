@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from cpnet_lab.cpnet.network import CPNet, random_cpnet
+from cpnet_lab.cpnet import CPNet, random_cpnet
 from cpnet_lab.errors import CPNetError, DataFileError
 
 DATA = Path(__file__).resolve().parent / "data" / "cpnet"

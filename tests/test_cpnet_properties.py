@@ -14,7 +14,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from cpnet_lab.cpnet.network import CPNet, random_cpnet
+from cpnet_lab.cpnet import CPNet, random_cpnet
 
 SETTINGS = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 

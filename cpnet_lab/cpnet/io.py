@@ -30,6 +30,7 @@ written to a temporary name and renamed, so a failed write leaves no partial fil
 
 from __future__ import annotations
 
+import io as _io
 import json
 import os
 import re
@@ -39,11 +40,13 @@ from xml.etree.ElementTree import ParseError
 from xml.sax.saxutils import escape
 
 import defusedxml.ElementTree as SafeET
+import networkx as nx
 from defusedxml import DefusedXmlException
 
+from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import CPNetError, CpnetLabError, DataFileError
 
-__all__ = ["read_json_dict", "write_json_dict", "read_xml_dict", "write_xml_dict", "net_from_file"]
+__all__ = ["read_json_dict", "write_json_dict", "read_xml_dict", "write_xml_dict", "net_from_file", "ERRATA"]
 
 _INT = re.compile(r"^-?(0|[1-9][0-9]*)$")
 
@@ -145,6 +148,10 @@ def read_json_dict(path) -> dict:
         d = json.loads(text)
     except json.JSONDecodeError as err:
         raise DataFileError(f"{path}: malformed JSON at line {err.lineno}, column {err.colno}: {err.msg}") from err
+    except RecursionError as err:
+        raise DataFileError(f"{path}: JSON nested too deeply to read (a CP-net needs 5 levels)") from err
+    except ValueError as err:   # e.g. an integer of more digits than Python converts
+        raise DataFileError(f"{path}: JSON value cannot be read: {err}") from err
     if not isinstance(d, dict):
         raise DataFileError(f"{path}: the top level must be a JSON object, got {type(d).__name__}")
     return d
@@ -187,6 +194,10 @@ def _text(elem, path, what):
 def read_xml_dict(path) -> dict:
     """Read a CRISNER ``PREFERENCE-SPECIFICATION`` into the dictionary form.
 
+    The file is parsed as a stream (each top-level element is checked, kept
+    as plain strings and freed), and every step is linear in the file's size,
+    so a 50 MB file loads in seconds.
+
     Parameters
     ----------
     path : str or pathlib.Path
@@ -202,81 +213,32 @@ def read_xml_dict(path) -> dict:
         Missing, empty, malformed or truncated XML, a DTD or entity, an
         unexpected element, unknown variables or values, or PREFERENCE
         elements that are not a total order of the domain.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from cpnet_lab.cpnet import CPNet
+    >>> net = CPNet({"x1": [1, 2]}, {}, {"x1": [{"if": {}, "prefer": [2, 1]}]})
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     d = read_xml_dict(net.write_xml(pathlib.Path(tmp) / "n.xml"))
+    >>> d["cpt"]
+    {'x1': [{'if': {}, 'prefer': [2, 1]}]}
     """
     path = _path(path)
-    text = _read_text(path)
-    try:
-        root = SafeET.fromstring(text, forbid_dtd=True, forbid_entities=True, forbid_external=True)
-    except DefusedXmlException as err:
-        raise DataFileError(f"{path}: XML with a DTD or entities is refused ({type(err).__name__})") from err
-    except ParseError as err:
-        line, col = err.position
-        raise DataFileError(f"{path}: malformed or truncated XML at line {line}, column {col}: {err}") from err
-    if root.tag != "PREFERENCE-SPECIFICATION":
-        raise DataFileError(f"{path}: the root element must be PREFERENCE-SPECIFICATION, got {root.tag}")
-    raw_domains: dict[str, list[str]] = {}
-    statements = []
-    for elem in root:
-        if elem.tag == "PREFERENCE-VARIABLE":
-            names = elem.findall("VARIABLE-NAME")
-            if len(names) != 1:
-                raise DataFileError(f"{path}: a PREFERENCE-VARIABLE needs exactly one VARIABLE-NAME")
-            var = _text(names[0], path, "PREFERENCE-VARIABLE")
-            if var in raw_domains:
-                raise DataFileError(f"{path}: variable {var!r} is declared twice")
-            values = []
-            for child in elem:
-                if child.tag == "DOMAIN-VALUE":
-                    value = _text(child, path, f"variable {var!r}")
-                    if value in values:
-                        raise DataFileError(f"{path}: variable {var!r} lists value {value!r} twice")
-                    values.append(value)
-                elif child.tag != "VARIABLE-NAME":
-                    raise DataFileError(f"{path}: unexpected <{child.tag}> in variable {var!r}")
-            if not values:
-                raise DataFileError(f"{path}: variable {var!r} has an empty domain")
-            raw_domains[var] = values
-        elif elem.tag == "PREFERENCE-STATEMENT":
-            statements.append(elem)
-        else:
-            raise DataFileError(f"{path}: unexpected element <{elem.tag}> in PREFERENCE-SPECIFICATION")
-    if not raw_domains:
-        raise DataFileError(f"{path}: no PREFERENCE-VARIABLE")
-
+    raw_domains, statements = _parse_xml(path, _read_text(path))
     typed = {}
     for var, values in raw_domains.items():
         as_int = all(_INT.match(v) for v in values)
         typed[var] = {v: (int(v) if as_int else v) for v in values}
-
     parents: dict[str, list[str]] = {var: [] for var in raw_domains}
+    parent_sets: dict[str, set[str]] = {var: set() for var in raw_domains}
     cpt: dict[str, list[dict]] = {var: [] for var in raw_domains}
     ids = set()
-    for st in statements:
-        sid, var, conditions, prefs = None, None, [], []
-        for child in st:
-            if child.tag == "STATEMENT-ID":
-                if sid is not None:
-                    raise DataFileError(f"{path}: a PREFERENCE-STATEMENT has two STATEMENT-IDs")
-                sid = _text(child, path, "PREFERENCE-STATEMENT")
-            elif child.tag == "PREFERENCE-VARIABLE":
-                if var is not None:
-                    raise DataFileError(f"{path}: a PREFERENCE-STATEMENT names two variables")
-                var = _text(child, path, "PREFERENCE-STATEMENT")
-            elif child.tag == "CONDITION":
-                conditions.append(_text(child, path, "PREFERENCE-STATEMENT"))
-            elif child.tag == "PREFERENCE":
-                prefs.append(_text(child, path, "PREFERENCE-STATEMENT"))
-            else:
-                raise DataFileError(f"{path}: unexpected <{child.tag}> in PREFERENCE-STATEMENT "
-                                    f"{sid or '?'} (only CP-net statements are supported)")
+    for sid, var, conditions, prefs in statements:
         label = f"statement {sid!r}"
-        if sid is None:
-            raise DataFileError(f"{path}: a PREFERENCE-STATEMENT lacks its STATEMENT-ID")
         if sid in ids:
             raise DataFileError(f"{path}: STATEMENT-ID {sid!r} is used twice")
         ids.add(sid)
-        if var is None:
-            raise DataFileError(f"{path}: {label} lacks its PREFERENCE-VARIABLE")
         if var not in raw_domains:
             raise DataFileError(f"{path}: {label} is about unknown variable {var!r}")
         cond = {}
@@ -288,52 +250,155 @@ def read_xml_dict(path) -> dict:
                 raise DataFileError(f"{path}: {label}: CONDITION on unknown variable {p!r}")
             if v not in typed[p]:
                 raise DataFileError(f"{path}: {label}: CONDITION value {v!r} not in the domain of {p!r} "
-                                    f"{raw_domains[p]}")
+                                    f"{_shown(raw_domains[p])}")
             if p in cond:
                 raise DataFileError(f"{path}: {label}: two CONDITIONs on {p!r}")
             cond[p] = typed[p][v]
-            if p not in parents[var]:
+            if p not in parent_sets[var]:
+                parent_sets[var].add(p)
                 parents[var].append(p)
-        order = _total_order(prefs, raw_domains[var], path, label)
+        order = _total_order(prefs, raw_domains[var], typed[var], path, label)
         cpt[var].append({"if": cond, "prefer": [typed[var][v] for v in order]})
     domains = {var: list(typed[var].values()) for var in raw_domains}
     return {"domains": domains, "parents": parents, "cpt": cpt}
 
 
-def _total_order(prefs, domain, path, label):
-    """Turn PREFERENCE texts ('a:b', 'a:b:c', or a lone value for a 1-value domain) into a best-first list."""
+def _shown(values, limit=20):
+    return f"{list(values)[:limit]}{' …' if len(values) > limit else ''}"
+
+
+def _parse_xml(path, text):
+    """Stream-parse the file; return ``({var: [value texts]}, [(id, var, [conditions], [preferences])])``."""
+    raw_domains: dict[str, list[str]] = {}
+    statements = []
+    root, depth = None, 0
+    try:
+        for event, elem in SafeET.iterparse(_io.StringIO(text), events=("start", "end"),
+                                            forbid_dtd=True, forbid_entities=True, forbid_external=True):
+            if event == "start":
+                depth += 1
+                if depth == 1:
+                    root = elem
+                    if elem.tag != "PREFERENCE-SPECIFICATION":
+                        raise DataFileError(f"{path}: the root element must be PREFERENCE-SPECIFICATION, "
+                                            f"got {elem.tag}")
+                continue
+            depth -= 1
+            if depth != 1:
+                continue
+            if elem.tag == "PREFERENCE-VARIABLE":
+                _variable(elem, path, raw_domains)
+            elif elem.tag == "PREFERENCE-STATEMENT":
+                statements.append(_statement(elem, path))
+            else:
+                raise DataFileError(f"{path}: unexpected element <{elem.tag}> in PREFERENCE-SPECIFICATION")
+            root.clear()      # free what has been read
+    except DefusedXmlException as err:
+        raise DataFileError(f"{path}: XML with a DTD or entities is refused ({type(err).__name__})") from err
+    except ParseError as err:
+        line, col = err.position
+        raise DataFileError(f"{path}: malformed or truncated XML at line {line}, column {col}: {err}") from err
+    if not raw_domains:
+        raise DataFileError(f"{path}: no PREFERENCE-VARIABLE")
+    return raw_domains, statements
+
+
+def _variable(elem, path, raw_domains):
+    names = elem.findall("VARIABLE-NAME")
+    if len(names) != 1:
+        raise DataFileError(f"{path}: a PREFERENCE-VARIABLE needs exactly one VARIABLE-NAME")
+    var = _text(names[0], path, "PREFERENCE-VARIABLE")
+    if var in raw_domains:
+        raise DataFileError(f"{path}: variable {var!r} is declared twice")
+    values, seen = [], set()
+    for child in elem:
+        if child.tag == "DOMAIN-VALUE":
+            value = _text(child, path, f"variable {var!r}")
+            if value in seen:
+                raise DataFileError(f"{path}: variable {var!r} lists value {value!r} twice")
+            seen.add(value)
+            values.append(value)
+        elif child.tag != "VARIABLE-NAME":
+            raise DataFileError(f"{path}: unexpected <{child.tag}> in variable {var!r}")
+    if not values:
+        raise DataFileError(f"{path}: variable {var!r} has an empty domain")
+    raw_domains[var] = values
+
+
+def _statement(elem, path):
+    sid, var, conditions, prefs = None, None, [], []
+    for child in elem:
+        if child.tag == "STATEMENT-ID":
+            if sid is not None:
+                raise DataFileError(f"{path}: a PREFERENCE-STATEMENT has two STATEMENT-IDs")
+            sid = _text(child, path, "PREFERENCE-STATEMENT")
+        elif child.tag == "PREFERENCE-VARIABLE":
+            if var is not None:
+                raise DataFileError(f"{path}: a PREFERENCE-STATEMENT names two variables")
+            var = _text(child, path, "PREFERENCE-STATEMENT")
+        elif child.tag == "CONDITION":
+            conditions.append(_text(child, path, "PREFERENCE-STATEMENT"))
+        elif child.tag == "PREFERENCE":
+            prefs.append(_text(child, path, "PREFERENCE-STATEMENT"))
+        else:
+            raise DataFileError(f"{path}: unexpected <{child.tag}> in PREFERENCE-STATEMENT "
+                                f"{sid or '?'} (only CP-net statements are supported)")
+    if sid is None:
+        raise DataFileError(f"{path}: a PREFERENCE-STATEMENT lacks its STATEMENT-ID")
+    if var is None:
+        raise DataFileError(f"{path}: statement {sid!r} lacks its PREFERENCE-VARIABLE")
+    return sid, var, conditions, prefs
+
+
+def _total_order(prefs, domain, known, path, label):
+    """Turn PREFERENCE texts ('a:b', 'a:b:c', or a lone value for a 1-value domain) into a best-first list.
+
+    ``known`` is the set (or dict) of the domain's value texts.  Linear in the
+    texts' size: the pairs must form a DAG with a unique topological order
+    (consecutive values joined by a stated pair), found by networkx unless the
+    pairs already are one chain.
+    """
     if not prefs:
         raise DataFileError(f"{path}: {label} has no PREFERENCE")
-    better: dict[str, set[str]] = {v: set() for v in domain}   # value -> values it beats directly
+    pairs = []
     for text in prefs:
         chain = [s.strip() for s in text.split(":")]
         for v in chain:
-            if v not in better:
-                raise DataFileError(f"{path}: {label}: PREFERENCE {text!r} uses {v!r}, not in the domain {domain}")
+            if v not in known:
+                raise DataFileError(f"{path}: {label}: PREFERENCE {text!r} uses {v!r}, not in the domain "
+                                    f"{_shown(domain)}")
         if len(chain) == 1 and len(domain) != 1:
             raise DataFileError(f"{path}: {label}: PREFERENCE {text!r} must read 'better:worse'")
         for a, b in zip(chain, chain[1:]):
             if a == b:
                 raise DataFileError(f"{path}: {label}: PREFERENCE {text!r} prefers a value to itself")
-            better[a].add(b)
-    # a strict total order: value ranks by how many values it (transitively) beats
-    beats = {}
-    for v in domain:
-        seen, frontier = set(), [v]
-        while frontier:
-            for w in better[frontier.pop()]:
-                if w not in seen:
-                    seen.add(w)
-                    frontier.append(w)
-        if v in seen:
-            raise DataFileError(f"{path}: {label}: PREFERENCE elements form a cycle through {v!r}")
-        beats[v] = seen
-    order = sorted(domain, key=lambda v: -len(beats[v]))
-    for k, v in enumerate(order):
-        if len(beats[v]) != len(domain) - 1 - k:
-            raise DataFileError(f"{path}: {label}: PREFERENCE elements {prefs} do not order the whole "
-                                f"domain {domain} (a total order is needed)")
+            pairs.append((a, b))
+    if len(domain) == 1:
+        return list(domain)
+    order = _chain(pairs, len(domain))
+    if order is not None:
+        return order
+    g = nx.DiGraph()
+    g.add_nodes_from(domain)
+    g.add_edges_from(pairs)
+    try:
+        order = list(nx.topological_sort(g))
+    except nx.NetworkXUnfeasible:
+        cycle = nx.find_cycle(g)
+        raise DataFileError(f"{path}: {label}: PREFERENCE elements form a cycle through "
+                            f"{cycle[0][0]!r}") from None
+    if any(not g.has_edge(a, b) for a, b in zip(order, order[1:])):
+        raise DataFileError(f"{path}: {label}: PREFERENCE elements {_shown(prefs, 10)} do not order the "
+                            f"whole domain {_shown(domain)} (a total order is needed)")
     return order
+
+
+def _chain(pairs, size):
+    """The order if ``pairs`` are exactly the links of one chain through ``size`` distinct values, else None."""
+    if len(pairs) != size - 1 or any(a[1] != b[0] for a, b in zip(pairs, pairs[1:])):
+        return None
+    order = [pairs[0][0]] + [b for _, b in pairs]
+    return order if len(set(order)) == size else None
 
 
 def _xml_token(value, what):
@@ -394,3 +459,19 @@ def write_xml_dict(d: dict, path, overwrite: bool = False) -> Path:
             lines.append("  </PREFERENCE-STATEMENT>")
     lines.append("</PREFERENCE-SPECIFICATION>")
     return _write_text("\n".join(lines) + "\n", path, overwrite)
+
+
+ERRATA = (
+    Erratum(
+        key="cpnet-xml-value-types",
+        where="CRISNER/GenCPnet XML format (not in the paper)",
+        kind="reconstruction",
+        paper="—",
+        ours="XML has no types: on reading, a variable's domain becomes ints when every DOMAIN-VALUE "
+             "is a canonical decimal integer, strings otherwise. write_xml refuses domains that "
+             "would not read back identically (integer-looking strings, mixed ints and strings, "
+             "names or values containing ':' or '='), and variables with parents but no CPT row "
+             "(XML derives parents from CONDITION elements).",
+        why="Keeps XML round trips lossless or fails loudly; GenCPnet writes integer values 1..d.",
+    ),
+)
