@@ -286,7 +286,7 @@ def test_max_visited_stops_instead_of_guessing(dress):
 def test_stats_are_filled(dress):
     stats = {}
     dress.flipping_sequence(("white", "white", "white"), ("black", "black", "red"), stats=stats)
-    assert stats["expanded"] >= 1 and set(stats) >= {"pruned_penalty", "forward_pruned_values"}
+    assert stats["expanded"] >= 1 and set(stats) >= {"pruned_penalty", "pruned_forward", "parts", "relevant"}
 
 
 def test_random_cpnet_is_reproducible():

@@ -40,11 +40,12 @@ from __future__ import annotations
 import itertools
 import math
 import numbers
+import sys
 import time
 
 import numpy as np
 
-from cpnet_lab.cpnet.ordering import penalty_weights
+from cpnet_lab.cpnet import ordering
 from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import CPNetError, DominanceUndecided
 
@@ -66,16 +67,19 @@ FORWARD_PRUNING_ROWS = 4096
 class _Budget:
     """Counts expanded outcomes and watches the clock; raises DominanceUndecided when either runs out."""
 
-    __slots__ = ("max_visited", "max_seconds", "deadline", "expanded")
+    __slots__ = ("max_visited", "max_seconds", "deadline", "expanded", "cap")
 
     def __init__(self, max_visited, max_seconds):
         self.max_visited = _check_visited(max_visited)
         self.max_seconds = _check_seconds(max_seconds)
         self.deadline = None if self.max_seconds is None else time.perf_counter() + self.max_seconds
         self.expanded = 0
+        self.cap = None           # end of the current round of an alternating search
 
     def spend(self):
         self.expanded += 1
+        if self.cap is not None and self.expanded > self.cap:
+            raise _RoundOver
         if self.max_visited is not None and self.expanded > self.max_visited:
             raise DominanceUndecided(
                 f"dominance query undecided: the search expanded max_visited={self.max_visited} outcomes "
@@ -86,6 +90,10 @@ class _Budget:
                 f"dominance query undecided: the search ran past max_seconds={self.max_seconds} "
                 f"({self.expanded} outcomes expanded); pass a larger max_seconds (or max_seconds=None "
                 f"for no bound) to dominates, flipping_sequence or compare")
+
+
+class _RoundOver(Exception):
+    """One direction's round of the alternating search used its share; the other direction goes next."""
 
 
 def _check_visited(value):
@@ -152,10 +160,17 @@ def relevant_parts(net, start, target):
 
 
 class _Part:
-    """One independent part of a query, with local indices 0..m-1 in topological order."""
+    """The relevant variables of a query, with local indices 0..m-1 in topological order.
 
-    def __init__(self, net, members, start, target):
+    :meth:`solve` is an AND/OR search: at every outcome the variables still
+    relevant (those differing from the target and their ancestors) split into
+    independent parts, each solved on its own and remembered when it fails,
+    so independent sub-problems are never searched as a product.
+    """
+
+    def __init__(self, net, members, start, target, budget, counters, improving=True):
         self.members = members
+        self.improving = improving
         local = {g: k for k, g in enumerate(members)}
         self.par = tuple(tuple(local[j] for j in net._par[g]) for g in members)
         self.mult = tuple(net._mult[g] for g in members)
@@ -168,19 +183,19 @@ class _Part:
             for j in ps:
                 children[j].append(i)
         self.children = tuple(tuple(c) for c in children)
-        self.weight = penalty_weights(range(m), self.children, self.size)
+        self.start = tuple(start[g] for g in members)
+        self.target = tuple(target[g] for g in members)
+        self.paths, self.exact = _path_weights(self.children, self.size)
         anc = [0] * m
         for i in range(m):
             mask = 1 << i
             for j in self.par[i]:
                 mask |= anc[j]
             anc[i] = mask
-        self.anc = tuple(anc)
-        self.start = tuple(start[g] for g in members)
-        self.target = tuple(target[g] for g in members)
-
-    def __len__(self):
-        return len(self.members)
+        self.anc = tuple(anc)          # bit j of anc[i]: j is i or an ancestor of i
+        self.target_phi = self.potentials(self.target)
+        self.budget, self.counters = budget, counters
+        self.failed = set()
 
     def row(self, i, state):
         k = 0
@@ -188,107 +203,203 @@ class _Part:
             k += state[j] * mm
         return k
 
-    def penalty(self, state):
-        total = 0
-        for i in range(len(state)):
-            pos = self.pos[i].get(self.row(i, state))
-            if pos is not None:
-                total += self.weight[i] * pos[state[i]]
-        return total
+    def components(self, state, within):
+        """Independent parts (tuples of local indices, topological order) still differing in ``within``."""
+        target, par = self.target, self.par
+        relevant = {i for i in within if state[i] != target[i]}
+        stack = list(relevant)
+        while stack:
+            for j in par[stack.pop()]:
+                if j not in relevant:
+                    relevant.add(j)
+                    stack.append(j)
+        root = {i: i for i in relevant}
+        for i in relevant:
+            for j in par[i]:
+                a, b = _find(root, i), _find(root, j)
+                if a != b:
+                    root[a] = b
+        groups = {}
+        for i in sorted(relevant):
+            groups.setdefault(_find(root, i), []).append(i)
+        return sorted((tuple(g) for g in groups.values()), key=len)
 
-    def forward(self, state):
-        """Kept value sets per variable from ``state`` (list of sets), or None if the target is unreachable."""
-        allowed = [None] * len(state)
-        for i in range(len(state)):
+    def potentials(self, state):
+        """Per-variable potentials ``phi[Y] = sum_X paths[X, Y] * pos_X(state)`` (int64 vector)."""
+        pos, row = self.pos, self.row
+        here = np.zeros(len(state), dtype=np.int64)
+        for i, v in enumerate(state):
+            p = pos[i].get(row(i, state))
+            if p is not None:
+                here[i] = p[v]
+        return here @ self.paths
+
+    def bound_fails(self, state, comp):
+        """Flip-count bounds on ``comp``: True if the target is provably out of reach.
+
+        Upper bounds: ``phi_Y(worse) - phi_Y(better)`` bounds the number of
+        flips of ``Y`` (each flip of ``Y`` lowers ``phi_Y`` by at least 1, other
+        flips never raise it).  Lower bounds: a differing variable flips at
+        least once; a binary variable flips an odd number of times iff it
+        differs; between two flips of a binary variable a parent flips, and one
+        more before its first flip if the worse outcome's context does not let
+        it move.  Lower bounds are passed from children to parents, and any
+        variable whose lower bound passes its upper bound refutes the query.
+        """
+        if self.improving:
+            worse, better = state, self.target
+            room = self.potentials(state) - self.target_phi
+        else:
+            worse, better = self.target, state
+            room = self.target_phi - self.potentials(state)
+        size, exact, pos, row, par = self.size, self.exact, self.pos, self.row, self.par
+        upper, lower = {}, {}
+        for i in comp:
+            differs = worse[i] != better[i]
+            u = int(room[i]) if exact[i] else 1 << 62
+            if size[i] == 2 and (u - differs) % 2:
+                u -= 1
+            if u < differs:
+                return True
+            upper[i] = u
+            lower[i] = int(differs)
+        for c in reversed(comp):
+            low = lower[c]
+            if low > upper[c]:
+                return True
+            if size[c] != 2 or low == 0 or not par[c]:
+                continue
+            p = pos[c].get(row(c, worse))
+            need = low - 1 + (p is None or p[worse[c]] == 0)
+            if need <= 0:
+                continue
+            total = sum(upper[j] for j in par[c])
+            if need > total:
+                return True
+            for j in par[c]:
+                want = need - (total - upper[j])
+                if want > lower[j]:
+                    if size[j] == 2 and (want - (worse[j] != better[j])) % 2:
+                        want += 1
+                    lower[j] = want
+        return False
+
+    def forward(self, state, comp):
+        """Kept value sets of the variables of ``comp`` (dict), or None if the target is out of reach."""
+        allowed = {}
+        for i in comp:
             ps = self.par[i]
             if math.prod(len(allowed[j]) for j in ps) > FORWARD_PRUNING_ROWS:
                 allowed[i] = set(range(self.size[i]))
                 continue
+            rows, pos = self.rows[i], self.pos[i]
             keys = []
             for combo in itertools.product(*(allowed[j] for j in ps)):
                 k = sum(v * mm for v, mm in zip(combo, self.mult[i]))
-                if k in self.rows[i]:
+                if k in rows:
                     keys.append(k)
-            rows, pos = self.rows[i], self.pos[i]
-            reach = _closure({state[i]}, keys, rows, pos, better=True)
+            if self.size[i] == 2:
+                allowed[i] = _binary_kept(state[i], self.target[i], {rows[k][0] for k in keys}, self.improving)
+                if allowed[i] is None:
+                    return None
+                continue
+            reach = _closure({state[i]}, keys, rows, pos, better=self.improving)
             if self.target[i] not in reach:
                 return None
-            allowed[i] = reach & _closure({self.target[i]}, keys, rows, pos, better=False)
+            allowed[i] = reach & _closure({self.target[i]}, keys, rows, pos, better=not self.improving)
         return allowed
 
-    def search(self, budget, counters):
-        """Local witness path (list of local states) from start to target, or None."""
-        start, target = self.start, self.target
-        pen_target = self.penalty(target)
-        pen_start = self.penalty(start)
-        if pen_start - pen_target < sum(a != b for a, b in zip(start, target)):
-            counters["pruned_penalty"] += 1
+    def solve(self, state, comp):
+        """Improving flips ``[(local var, value), ...]`` taking ``comp`` of ``state`` to the target, or None."""
+        key = (comp, tuple(state[i] for i in comp))
+        if key in self.failed:
             return None
-        allowed = self.forward(start)
+        self.budget.spend()
+        counters = self.counters
+        if self.bound_fails(state, comp):
+            counters["pruned_penalty"] += 1
+            self.failed.add(key)
+            return None
+        allowed = self.forward(state, comp)
         if allowed is None:
             counters["pruned_forward"] += 1
+            self.failed.add(key)
             return None
-        counters["forward_pruned_values"] += sum(self.size) - sum(len(a) for a in allowed)
-        m = len(start)
-        by_priority = range(m - 1, -1, -1)
-        rows, pos, weight, children, anc, row = self.rows, self.pos, self.weight, self.children, self.anc, self.row
-        parent = {}
-        stack = [(start, None, pen_start)]
-        seen = set()
-        expanded = 0
-        while stack:
-            state, prev, pen = stack.pop()
-            if state in seen:
+        target, rows, pos, row = self.target, self.rows, self.pos, self.row
+        on_target, other = [], []
+        for i in reversed(comp):
+            k = row(i, state)
+            order = rows[i].get(k)
+            if order is None:
                 continue
-            seen.add(state)
-            parent[state] = prev
-            if state == target:
-                path = []
-                while state is not None:
-                    path.append(state)
-                    state = parent[state]
-                return path[::-1]
-            budget.spend()
-            expanded += 1
-            free = 0
-            hamming = 0
-            for i in range(m):
-                if state[i] != target[i]:
-                    hamming += 1
-                    free |= anc[i]
-            if pen - pen_target < hamming:
-                counters["pruned_penalty"] += 1
-                continue
-            if expanded > DYNAMIC_PRUNING_AFTER:
-                allowed = self.forward(state)
-                if allowed is None:
-                    counters["pruned_forward"] += 1
-                    continue
-            on_target, other = [], []
-            for i in by_priority:
-                if not (free >> i) & 1:
-                    continue
-                k = row(i, state)
-                order = rows[i].get(k)
-                if order is None:
-                    continue
-                here = pos[i][k][state[i]]
-                for v in order[:here]:
-                    if v not in allowed[i]:
-                        continue
-                    child = state[:i] + (v,) + state[i + 1:]
-                    if child in seen:
-                        continue
-                    # incremental penalty: own term and the children's terms change
-                    new_pen = pen - weight[i] * (here - pos[i][k][v])
-                    for c in children[i]:
-                        po, pn = pos[c].get(row(c, state)), pos[c].get(row(c, child))
-                        new_pen += weight[c] * ((pn[child[c]] if pn is not None else 0)
-                                                - (po[state[c]] if po is not None else 0))
-                    (on_target if v == target[i] else other).append((child, state, new_pen))
-            stack.extend(reversed(other))
-            stack.extend(reversed(on_target))
+            here = pos[i][k][state[i]]
+            for v in (order[:here] if self.improving else order[here + 1:]):
+                if v in allowed[i]:
+                    (on_target if v == target[i] else other).append((i, v))
+        anc = self.anc
+        for i, v in on_target + other:
+            child = list(state)
+            child[i] = v
+            flips = [(i, v)]
+            # the relevant set can only shrink when i reaches its target and no differing variable needs it
+            if v != target[i] or any(child[j] != target[j] and anc[j] >> i & 1 for j in comp):
+                subs = [comp]
+            else:
+                subs = self.components(child, comp)
+            for sub in subs:
+                found = self.solve(child, sub)
+                if found is None:
+                    break
+                flips += found
+            else:
+                return flips
+        self.failed.add(key)
         return None
+
+    def path(self, flips):
+        """Local states from the start through ``flips``."""
+        state = list(self.start)
+        out = [tuple(state)]
+        for i, v in flips:
+            state[i] = v
+            out.append(tuple(state))
+        return out
+
+
+def _path_weights(children, sizes):
+    """``paths[X, Y]``: sum over directed paths X -> ... -> Y of the product of ``|D(C)| - 1`` over
+    the path's nodes after X (1 on the diagonal); and which columns fit int64 exactly.
+
+    With these weights, ``phi_Y(o) = sum_X paths[X, Y] * pos_X(o)`` drops by at least 1 when ``Y``
+    flips and never rises when another variable flips: the penalty of Li et al. (their weight
+    is the row sum) split into one potential per variable.
+    """
+    m = len(sizes)
+    exact_rows = np.eye(m, dtype=np.int64)
+    approx = np.eye(m)                          # float copy to detect int64 overflow
+    for x in range(m - 1, -1, -1):              # local order is topological: children come later
+        for c in children[x]:
+            exact_rows[x] += (sizes[c] - 1) * exact_rows[c]
+            approx[x] += (sizes[c] - 1) * approx[c]
+    exact = approx.max(axis=0, initial=0) * m * max(sizes) < 2.0 ** 52
+    return np.where(exact, exact_rows, 0), exact
+
+
+def _find(root, i):
+    while root[i] != i:
+        root[i] = root[root[i]]
+        i = root[i]
+    return i
+
+
+def _binary_kept(s, t, best, improving):
+    """Forward pruning of a binary variable: kept values from ``s`` to ``t`` when the kept
+    rows prefer the values in ``best``; None if ``t`` is out of reach."""
+    up = (1 - s) in best if improving else s in best          # can leave s
+    back = t in best if improving else (1 - t) in best        # can enter t from the other value
+    if s != t:
+        return {0, 1} if up else None
+    return {0, 1} if up and back else {s}
 
 
 def _closure(seed, keys, rows, pos, better):
@@ -325,8 +436,9 @@ def search(net, start, target, max_visited=DEFAULT_MAX_VISITED, max_seconds=DEFA
     max_seconds : float or None, optional
         Most seconds; None for no bound.
     stats : dict, optional
-        Filled with counters: ``expanded``, ``parts``, ``relevant``,
-        ``pruned_penalty``, ``pruned_forward``, ``forward_pruned_values``.
+        Filled with counters: ``expanded`` (sub-problems expanded), ``parts``
+        (independent parts at the start), ``relevant`` (variables that can
+        matter), ``pruned_penalty`` and ``pruned_forward`` (sub-problems refuted).
 
     Returns
     -------
@@ -341,21 +453,41 @@ def search(net, start, target, max_visited=DEFAULT_MAX_VISITED, max_seconds=DEFA
         For a budget that is not a positive int / number or None.
     """
     budget = _Budget(max_visited, max_seconds)
-    counters = {"expanded": 0, "parts": 0, "relevant": 0, "pruned_penalty": 0, "pruned_forward": 0,
-                "forward_pruned_values": 0}
+    counters = {"expanded": 0, "parts": 0, "relevant": 0, "pruned_penalty": 0, "pruned_forward": 0}
     try:
         if start == target:
             return None
-        parts = [_Part(net, members, start, target) for members in relevant_parts(net, start, target)]
-        counters["parts"] = len(parts)
-        counters["relevant"] = sum(len(p) for p in parts)
-        paths = []
-        for part in sorted(parts, key=len):
-            local = part.search(budget, counters)
-            if local is None:
+        # the penalty bound of Li et al. on the whole net refutes most queries at once
+        if ordering.penalty(net, start) - ordering.penalty(net, target) < sum(
+                a != b for a, b in zip(start, target)):
+            counters["pruned_penalty"] += 1
+            return None
+        members = sorted((i for p in relevant_parts(net, start, target) for i in p),
+                         key=net._topo_rank.__getitem__)
+        part = _Part(net, members, start, target, budget, counters)
+        back = lambda: _Part(net, members, target, start, budget, counters, improving=False)  # noqa: E731
+        comps = part.components(part.start, range(len(members)))
+        counters["parts"] = len(comps)
+        counters["relevant"] = len(members)
+        for comp in comps:      # cheap refutation of every part before any search
+            if part.bound_fails(part.start, comp):
+                counters["pruned_penalty"] += 1
                 return None
-            paths.append((part, local))
-        return _join(start, paths)
+        state = list(part.start)
+        local = [tuple(state)]
+        for comp in comps:
+            found = _alternate(part, back, comp, budget)
+            if found is None:
+                return None
+            for i, v in found:
+                state[i] = v
+                local.append(tuple(state))
+        out, full = [], list(start)
+        for state in local:
+            for k, g in enumerate(members):
+                full[g] = state[k]
+            out.append(tuple(full))
+        return out
     finally:
         counters["expanded"] = budget.expanded
         if stats is not None:
@@ -363,15 +495,42 @@ def search(net, start, target, max_visited=DEFAULT_MAX_VISITED, max_seconds=DEFA
             stats.update(counters)
 
 
-def _join(start, paths):
-    full = list(start)
-    out = [tuple(full)]
-    for part, local in paths:
-        for state in local[1:]:
-            for k, g in enumerate(part.members):
-                full[g] = state[k]
-            out.append(tuple(full))
-    return out
+def _alternate(forward, backward, comp, budget):
+    """Improving flips solving ``comp``, searching from the worse outcome (improving flips) and from the
+    better one (worsening flips) in turn, each round four times longer; failures found are kept."""
+    share = 64
+    while True:
+        for part in (forward, backward):
+            if callable(part):           # built on first use
+                part = backward = part()
+            budget.cap = budget.expanded + share
+            try:
+                found = _solve(part, comp)
+            except _RoundOver:
+                continue
+            finally:
+                budget.cap = None
+            if found is None or part is forward:
+                return found
+            states = [list(part.start)]
+            for i, v in found:
+                states.append(states[-1][:])
+                states[-1][i] = v
+            return [(i, states[j][i]) for j, (i, _) in reversed(list(enumerate(found)))]
+        share *= 4
+
+
+def _solve(part, comp):
+    """``part.solve`` from the start, with room for as many nested calls as the flips can take."""
+    depth = sys.getrecursionlimit()
+    try:
+        sys.setrecursionlimit(max(depth, 20_000))
+        return part.solve(part.start, comp)
+    except RecursionError:
+        raise DominanceUndecided("dominance query undecided: the search nested deeper than Python's "
+                                 "recursion limit allows; raise it with sys.setrecursionlimit") from None
+    finally:
+        sys.setrecursionlimit(depth)
 
 
 def compare(net, a, b, max_visited=DEFAULT_MAX_VISITED, max_seconds=DEFAULT_MAX_SECONDS):
