@@ -386,3 +386,78 @@ def test_draw_keeps_cpt_boxes_off_the_arrows(table2):
     for u, v in table2.graph.edges:
         for box in boxes:
             assert not _segment_hits_box(pos[u], pos[v], box), (u, v)
+
+
+# ---------------------------------------------------------------- large nets (small sizes; speed is benchmarked)
+def _wide(n_parents, incomplete):
+    names = [f"P{k}" for k in range(n_parents)]
+    domains = {v: [0, 1] for v in names + ["C"]}
+    cpt = {v: [{"if": {}, "prefer": [0, 1]}] for v in names}
+    cpt["C"] = [{"if": {v: 0 for v in names}, "prefer": [1, 0]}]
+    return CPNet(domains, {"C": names}, cpt, incomplete=incomplete)
+
+
+def test_incomplete_tables_are_sparse_and_counted():
+    net = _wide(40, incomplete=True)
+    assert net.n_missing_rows() == 2 ** 40 - 1
+    assert net.preference("C", {f"P{k}": 0 for k in range(40)}) == (1, 0)
+    assert net.optimal_outcome()["C"] == 1
+    assert repr(net) == f"<CPNet: 41 variables, 40 edges, acyclic, {2 ** 40 - 1} missing rows>"
+    with pytest.raises(CPNetError, match="n_missing_rows"):
+        net.missing_rows()
+    small = _wide(3, incomplete=True)
+    assert len(small.missing_rows()) == small.n_missing_rows() == 7
+
+
+def test_complete_tables_past_the_limit_are_refused():
+    from cpnet_lab.cpnet import MAX_CPT_ROWS
+    n = MAX_CPT_ROWS.bit_length()          # 2 ** (n - 1) == MAX_CPT_ROWS < 2 ** n
+    with pytest.raises(CPNetError, match=f"{2 ** n} rows, more than MAX_CPT_ROWS"):
+        _wide(n, incomplete=False)
+
+
+def test_displays_of_large_nets_are_bounded():
+    from cpnet_lab.cpnet.display import SHOWN_VARIABLES
+
+    class Printer:
+        def __init__(self):
+            self.parts = []
+
+        def text(self, s):
+            self.parts.append(s)
+
+    net = random_cpnet(3000, max_parents=2, seed=1)
+    p = Printer()
+    net._repr_pretty_(p, False)
+    text = "".join(p.parts)
+    assert text.count("\n") == SHOWN_VARIABLES + 1 and text.endswith(f"… {3000 - SHOWN_VARIABLES} more variables")
+    html = net._repr_html_()
+    assert html.count("<tr>") == SHOWN_VARIABLES + 1 and "2988 more variables" in html
+    assert len(repr(net)) < 80
+    many = CPNet({"C": [0, 1], **{f"P{k}": [0, 1] for k in range(30)}}, {"C": [f"P{k}" for k in range(30)]},
+                 {"C": [], **{f"P{k}": [{"if": {}, "prefer": [0, 1]}] for k in range(30)}}, incomplete=True)
+    assert "P5, … (30 parents)" in many._repr_html_() and f"0/{2 ** 30}" in many._repr_html_()
+
+
+def test_html_display_escapes_names():
+    net = CPNet({"<b>": ["x&y", "z"]}, {}, {"<b>": [{"if": {}, "prefer": ["z", "x&y"]}]}, name="<i>n</i>")
+    html = net._repr_html_()
+    assert "&lt;b&gt;" in html and "x&amp;y" in html and "&lt;i&gt;" in html
+
+
+def test_many_root_variables_build_and_answer():
+    net = CPNet({f"R{k}": [0, 1] for k in range(2000)}, {},
+                {f"R{k}": [{"if": {}, "prefer": [1, 0]} for _ in range(1)] for k in range(2000)})
+    best = net.optimal_outcome()
+    worse = dict(best, R7=0, R1999=0)
+    stats = {}
+    assert net.flipping_sequence(worse, best, stats=stats)[-1] == best
+    assert stats["parts"] == 2 and stats["relevant"] == 2
+
+
+def test_topological_order_uses_networkx_ties_by_variable_order():
+    net = CPNet({"C": [0, 1], "B": [0, 1], "A": [0, 1]}, {"A": ["C"], "B": []},
+                {"C": [{"if": {}, "prefer": [0, 1]}], "B": [{"if": {}, "prefer": [0, 1]}],
+                 "A": [{"if": {"C": 0}, "prefer": [0, 1]}, {"if": {"C": 1}, "prefer": [1, 0]}]})
+    assert net.topological_order() == ("C", "B", "A")
+    assert list(net.graph.edges) == [("C", "A")] and list(net.graph.nodes) == ["C", "B", "A"]

@@ -191,3 +191,69 @@ def test_json_round_trip_of_any_names(tmp_path_factory, domains):
     net = CPNet(domains, {}, cpt)
     back = CPNet.read_json(net.write_json(tmp_path_factory.mktemp("any") / "n.json"))
     assert back.to_dict() == net.to_dict()
+
+
+def _union(*nets):
+    """One net made of independent copies of ``nets`` (variables renamed apart)."""
+    domains, parents, cpt = {}, {}, {}
+    for k, net in enumerate(nets):
+        d = net.to_dict()
+        rename = {v: f"N{k}{v}" for v in net.variables}
+        for v in net.variables:
+            domains[rename[v]] = d["domains"][v]
+            parents[rename[v]] = [rename[p] for p in d["parents"][v]]
+            cpt[rename[v]] = [{"if": {rename[p]: x for p, x in row["if"].items()}, "prefer": row["prefer"]}
+                              for row in d["cpt"][v]]
+    return CPNet(domains, parents, cpt)
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(acyclic_nets(min_variables=1, max_variables=3, max_outcomes=12),
+       acyclic_nets(min_variables=1, max_variables=3, max_outcomes=12))
+def test_decomposed_dominance_matches_brute_force(a, b):
+    """Independent parts: dominance iff every part improves or stays equal and one strictly improves."""
+    net = _union(a, b)
+    oracle = check_all_pairs(net)
+    da, db = brute_dominance(a), brute_dominance(b)
+    na = len(a.variables)
+    for worse, betters in oracle.items():
+        for better in all_outcomes(net):
+            parts = [(worse[:na], better[:na], da), (worse[na:], better[na:], db)]
+            weak = all(x == y or y in d[x] for x, y, d in parts)
+            strict = any(x != y for x, y, _ in parts)
+            assert (better in betters) == (weak and strict)
+
+
+@pytest.mark.parametrize("seed", [3, 4])
+def test_twelve_binary_variables_with_independent_roots(seed):
+    """A dependent core plus independent roots, n = 12, every pair against brute force."""
+    core = random_cpnet(8, max_parents=3, seed=seed)
+    roots = random_cpnet(4, max_parents=0, seed=seed)
+    net = _union(core, roots)
+    outcomes = all_outcomes(net)
+    oracle = brute_dominance(net)
+    rng = np.random.default_rng(seed)
+    for k in rng.choice(len(outcomes) ** 2, size=3000, replace=False):
+        worse, better = outcomes[k // len(outcomes)], outcomes[k % len(outcomes)]
+        assert net.dominates(better, worse) == (better in oracle[worse])
+        seq = net.flipping_sequence(worse, better)
+        assert (seq is not None) == (better in oracle[worse])
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(acyclic_nets(min_domain=2, min_variables=2), st.data())
+def test_tiny_budgets_never_give_a_wrong_answer(net, data):
+    """With any budget the answer is either right or DominanceUndecided; compare never guesses."""
+    from cpnet_lab.errors import DominanceUndecided
+    outcomes = all_outcomes(net)
+    a, b = data.draw(st.sampled_from(outcomes)), data.draw(st.sampled_from(outcomes))
+    oracle = brute_dominance(net)
+    budget = data.draw(st.integers(1, 6))
+    try:
+        assert net.dominates(a, b, max_visited=budget) == (a in oracle[b])
+    except DominanceUndecided as err:
+        assert f"max_visited={budget}" in str(err)
+    verdict = net.compare(a, b, max_visited=budget)
+    truth = ("equal" if a == b else "better" if a in oracle[b] else "worse" if b in oracle[a]
+             else "incomparable")
+    assert verdict in (truth, "undecided")

@@ -204,18 +204,24 @@ class _Part:
         return k
 
     def components(self, state, within):
-        """Independent parts (tuples of local indices, topological order) still differing in ``within``."""
+        """Independent parts (tuples of local indices, topological order) still differing in ``within``.
+
+        Only variables of ``within`` may flip; parents outside it are constants.
+        """
         target, par = self.target, self.par
+        inside = set(within)
         relevant = {i for i in within if state[i] != target[i]}
         stack = list(relevant)
         while stack:
             for j in par[stack.pop()]:
-                if j not in relevant:
+                if j in inside and j not in relevant:
                     relevant.add(j)
                     stack.append(j)
         root = {i: i for i in relevant}
         for i in relevant:
             for j in par[i]:
+                if j not in relevant:
+                    continue
                 a, b = _find(root, i), _find(root, j)
                 if a != b:
                     root[a] = b
@@ -246,12 +252,15 @@ class _Part:
         it move.  Lower bounds are passed from children to parents, and any
         variable whose lower bound passes its upper bound refutes the query.
         """
+        sub = list(state)                 # the end of this sub-problem: comp at its target
+        for i in comp:
+            sub[i] = self.target[i]
+        room = self.potentials(state) - self.potentials(sub)
         if self.improving:
-            worse, better = state, self.target
-            room = self.potentials(state) - self.target_phi
+            worse, better = state, sub
         else:
-            worse, better = self.target, state
-            room = self.target_phi - self.potentials(state)
+            worse, better = sub, state
+            room = -room
         size, exact, pos, row, par = self.size, self.exact, self.pos, self.row, self.par
         upper, lower = {}, {}
         for i in comp:
@@ -273,10 +282,12 @@ class _Part:
             need = low - 1 + (p is None or p[worse[c]] == 0)
             if need <= 0:
                 continue
-            total = sum(upper[j] for j in par[c])
+            total = sum(upper.get(j, 0) for j in par[c])     # parents outside comp stay put
             if need > total:
                 return True
             for j in par[c]:
+                if j not in upper:
+                    continue
                 want = need - (total - upper[j])
                 if want > lower[j]:
                     if size[j] == 2 and (want - (worse[j] != better[j])) % 2:
@@ -289,12 +300,13 @@ class _Part:
         allowed = {}
         for i in comp:
             ps = self.par[i]
-            if math.prod(len(allowed[j]) for j in ps) > FORWARD_PRUNING_ROWS:
+            kept = [allowed[j] if j in allowed else (state[j],) for j in ps]   # outside comp: constant
+            if math.prod(len(a) for a in kept) > FORWARD_PRUNING_ROWS:
                 allowed[i] = set(range(self.size[i]))
                 continue
             rows, pos = self.rows[i], self.pos[i]
             keys = []
-            for combo in itertools.product(*(allowed[j] for j in ps)):
+            for combo in itertools.product(*kept):
                 k = sum(v * mm for v, mm in zip(combo, self.mult[i]))
                 if k in rows:
                     keys.append(k)
@@ -311,7 +323,8 @@ class _Part:
 
     def solve(self, state, comp):
         """Improving flips ``[(local var, value), ...]`` taking ``comp`` of ``state`` to the target, or None."""
-        key = (comp, tuple(state[i] for i in comp))
+        outside = sorted({j for i in comp for j in self.par[i]}.difference(comp))
+        key = (comp, tuple(state[i] for i in comp), tuple(state[j] for j in outside))
         if key in self.failed:
             return None
         self.budget.spend()
@@ -325,6 +338,22 @@ class _Part:
             counters["pruned_forward"] += 1
             self.failed.add(key)
             return None
+        moving = tuple(i for i in comp if len(allowed[i]) > 1)
+        if len(moving) < len(comp):
+            # variables forward pruning pins to one value never flip: they cut the part apart
+            groups = self.components(state, moving)
+            if len(groups) > 1:
+                flips = []
+                for group in groups:
+                    found = self.solve(state, group)
+                    if found is None:
+                        self.failed.add(key)
+                        return None
+                    flips += found
+                return flips
+            if not groups:
+                return []
+            comp = groups[0]
         target, rows, pos, row = self.target, self.rows, self.pos, self.row
         on_target, other = [], []
         for i in reversed(comp):
