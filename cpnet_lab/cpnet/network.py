@@ -133,10 +133,11 @@ class CPNet:
         self._igraph = nx.DiGraph()
         self._igraph.add_nodes_from(range(n))
         self._igraph.add_edges_from(self._edge_pairs())
-        try:
-            self._topo = tuple(nx.lexicographical_topological_sort(self._igraph))
+        try:      # any topological order serves the sweep and the searches
+            self._topo = tuple(nx.topological_sort(self._igraph))
         except nx.NetworkXUnfeasible:
             self._topo = None
+        self._lex_topo = None
         self._acyclic = self._topo is not None
         if self._acyclic:
             rank = [0] * n
@@ -315,7 +316,9 @@ class CPNet:
             If the dependency graph has a cycle.
         """
         self._require_acyclic("topological_order")
-        return tuple(self.variables[i] for i in self._topo)
+        if self._lex_topo is None:
+            self._lex_topo = tuple(self.variables[i] for i in nx.lexicographical_topological_sort(self._igraph))
+        return self._lex_topo
 
     def is_acyclic(self):
         """True iff the dependency graph has no directed cycle."""

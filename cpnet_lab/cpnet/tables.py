@@ -179,8 +179,21 @@ def build_rows(cpt, net, incomplete):
             raise CPNetError(f"cpt of {var!r} must be a list of rows, got {given!r}")
         keys = tuple((net.variables[j], net._val_index[j], m) for j, m in zip(net._par[i], net._mult[i]))
         table = {}
+        own = net._val_index[i]
+        width = len(own)
         for r, row in enumerate(given):
-            k, order = _parse_row(net, i, r, row, keys)
+            try:      # fast path for well-formed rows; anything unusual goes to _parse_row
+                cond, prefer = row["if"], row["prefer"]
+                if len(row) != 2 or len(cond) != len(keys) or type(prefer) not in (list, tuple):
+                    raise TypeError
+                k = 0
+                for p, index, m in keys:
+                    k += index[cond[p]] * m
+                order = tuple([own[v] for v in prefer])
+                if len(order) != width or len(set(order)) != width:
+                    raise TypeError
+            except (KeyError, TypeError, IndexError):
+                k, order = _parse_row(net, i, r, row, keys)
             if k in table:
                 kind = "duplicate" if table[k] == order else "contradictory"
                 raise CPNetError(f"cpt of {var!r}, row {r}: {kind} row for condition "
