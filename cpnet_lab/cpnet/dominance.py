@@ -12,27 +12,34 @@ Method, for the query "does ``better`` dominate ``worse``?":
 1. **Decomposition.**  Only variables that differ, and their ancestors, can
    matter: a variable that agrees in both outcomes and is no ancestor of one
    that differs never needs to flip (deleting its flips from a witness leaves
-   a witness, as no relevant CPT depends on it).  The relevant variables
-   split into the connected parts of the dependency graph they induce; parts
-   share no CPT, so a witness exists iff each part has one on its own
-   variables (each part holds a differing variable), and the witnesses are
-   concatenated.  A net of a small core plus many independent variables is
-   thus answered part by part, never over the product of their states.
-2. **Refutation before search**, per part: the *penalty* bound (Li, Vo &
-   Kowalczyk 2011; the same potential-function argument as the *rank*
-   bound of Laing, Thwaites & Gosling 2019): with penalty weights computed
-   on the part alone, an improving flip lowers the penalty by at least 1 and
-   each differing variable must flip, so ``penalty(worse) - penalty(better)``
-   below the Hamming distance refutes dominance; and *forward pruning*
-   (Boutilier et al. 2004, Sec. 5): in topological order, each variable keeps
-   only the values on an improving path from its value in ``worse`` to its
-   value in ``better`` under some context of its parents' kept values.
-3. **Search**, per part: depth-first over improving flips, never expanding
-   an outcome twice, applying at every node the penalty bound, *suffix
-   fixing* (only variables that differ or have a differing descendant are
-   flipped) and, after the first :data:`DYNAMIC_PRUNING_AFTER` expansions,
-   forward pruning from the node.  Flips to the target value and flips of
-   variables late in topological order are tried first.
+   a witness, as no relevant CPT depends on it; *suffix fixing*, Boutilier et
+   al. 2004).  The relevant variables split into the connected parts of the
+   dependency graph they induce; parts share no CPT, so dominance holds iff
+   every part can be improved to its target (each holds a differing
+   variable), and the witnesses are concatenated.  The split is redone at
+   every outcome of the search (an AND/OR search), also cutting at variables
+   that forward pruning pins to one value, and a sub-problem that fails is
+   remembered, so a net of a small core plus many independent variables is
+   answered part by part, never over the product of their states.
+2. **Refutation**, at every sub-problem: the *penalty* bound of Li, Vo &
+   Kowalczyk (2011), in the potential-function form that the *rank* pruning
+   of Laing, Thwaites & Gosling (2019) also uses, split into one potential
+   per variable: ``phi_Y = sum_X paths(X -> Y) * pos_X`` falls by at least 1
+   when ``Y`` flips and never rises otherwise, so ``phi_Y(worse) -
+   phi_Y(better)`` bounds the flips of ``Y`` (the penalty is the sum of the
+   ``phi_Y``, so this prunes at least as often).  These upper bounds meet
+   lower bounds (a differing variable flips, a binary one an odd number of
+   times iff it differs, a parent flips between two flips of a binary child
+   and before its first one if the context forbids it), passed from
+   children to parents.  Then *forward pruning* (Boutilier et al. 2004,
+   Sec. 5): in topological order each variable keeps only the values on an
+   improving path from its value to its target under some context of its
+   parents' kept values (a variable with no flip to spare keeps one value).
+3. **Search**: depth-first over improving flips of the part's variables,
+   flips to a target value and flips late in topological order first,
+   alternating with the same search from ``better`` over worsening flips
+   (rounds of 64, 256, 1024, ... expansions; failures found stay known), so
+   whichever direction is easier answers.
 """
 
 from __future__ import annotations
@@ -49,16 +56,13 @@ from cpnet_lab.cpnet import ordering
 from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import CPNetError, DominanceUndecided
 
-__all__ = ["DEFAULT_MAX_VISITED", "DEFAULT_MAX_SECONDS", "DYNAMIC_PRUNING_AFTER", "search", "compare",
+__all__ = ["DEFAULT_MAX_VISITED", "DEFAULT_MAX_SECONDS", "search", "compare",
            "relevant_parts", "ERRATA"]
 
 #: Default bound on the outcomes one dominance search expands.
 DEFAULT_MAX_VISITED = 200_000
 #: Default bound on the seconds one dominance search runs.
 DEFAULT_MAX_SECONDS = 10.0
-#: After this many expanded outcomes the search redoes forward pruning at every outcome
-#: (costlier per node, far fewer nodes on hard queries).
-DYNAMIC_PRUNING_AFTER = 32
 #: Largest product of kept parent values forward pruning enumerates per variable; above it
 #: the variable keeps its whole domain (still sound, only less pruning).
 FORWARD_PRUNING_ROWS = 4096
@@ -240,8 +244,9 @@ class _Part:
                 here[i] = p[v]
         return here @ self.paths
 
-    def bound_fails(self, state, comp):
-        """Flip-count bounds on ``comp``: True if the target is provably out of reach.
+    def flip_bounds(self, state, comp):
+        """Upper bounds on the flips of each variable of ``comp`` (dict), or None if the target is
+        provably out of reach.
 
         Upper bounds: ``phi_Y(worse) - phi_Y(better)`` bounds the number of
         flips of ``Y`` (each flip of ``Y`` lowers ``phi_Y`` by at least 1, other
@@ -269,13 +274,13 @@ class _Part:
             if size[i] == 2 and (u - differs) % 2:
                 u -= 1
             if u < differs:
-                return True
+                return None
             upper[i] = u
             lower[i] = int(differs)
         for c in reversed(comp):
             low = lower[c]
             if low > upper[c]:
-                return True
+                return None
             if size[c] != 2 or low == 0 or not par[c]:
                 continue
             p = pos[c].get(row(c, worse))
@@ -284,7 +289,7 @@ class _Part:
                 continue
             total = sum(upper.get(j, 0) for j in par[c])     # parents outside comp stay put
             if need > total:
-                return True
+                return None
             for j in par[c]:
                 if j not in upper:
                     continue
@@ -293,12 +298,18 @@ class _Part:
                     if size[j] == 2 and (want - (worse[j] != better[j])) % 2:
                         want += 1
                     lower[j] = want
-        return False
+        return upper
 
-    def forward(self, state, comp):
-        """Kept value sets of the variables of ``comp`` (dict), or None if the target is out of reach."""
+    def forward(self, state, comp, upper):
+        """Kept value sets of the variables of ``comp`` (dict), or None if the target is out of reach.
+
+        A variable whose flip bound ``upper`` is 0 keeps only its value.
+        """
         allowed = {}
         for i in comp:
+            if upper[i] == 0:
+                allowed[i] = (state[i],)
+                continue
             ps = self.par[i]
             kept = [allowed[j] if j in allowed else (state[j],) for j in ps]   # outside comp: constant
             if math.prod(len(a) for a in kept) > FORWARD_PRUNING_ROWS:
@@ -329,11 +340,12 @@ class _Part:
             return None
         self.budget.spend()
         counters = self.counters
-        if self.bound_fails(state, comp):
+        upper = self.flip_bounds(state, comp)
+        if upper is None:
             counters["pruned_penalty"] += 1
             self.failed.add(key)
             return None
-        allowed = self.forward(state, comp)
+        allowed = self.forward(state, comp, upper)
         if allowed is None:
             counters["pruned_forward"] += 1
             self.failed.add(key)
@@ -499,7 +511,7 @@ def search(net, start, target, max_visited=DEFAULT_MAX_VISITED, max_seconds=DEFA
         counters["parts"] = len(comps)
         counters["relevant"] = len(members)
         for comp in comps:      # cheap refutation of every part before any search
-            if part.bound_fails(part.start, comp):
+            if part.flip_bounds(part.start, comp) is None:
                 counters["pruned_penalty"] += 1
                 return None
         state = list(part.start)
