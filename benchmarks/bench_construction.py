@@ -17,6 +17,7 @@ Run: ``PYTHONPATH=. python benchmarks/bench_construction.py`` (about a minute).
 
 from __future__ import annotations
 
+import os
 import statistics
 import sys
 import tempfile
@@ -100,7 +101,8 @@ def main():
     notes = (f"Complete CPT over 40 binary parents: {refused}. Goals: construction <= 1 s, "
              f"50 MB XML <= 30 s, displays bounded (a few lines) and <= 50 ms. Construction is linear: CPTs "
              f"are stored sparsely (row index -> order), a complete table's size is checked against "
-             f"MAX_CPT_ROWS before any row is stored, and XML is stream-parsed.")
+             f"MAX_CPT_ROWS before any row is stored, and XML is stream-parsed. Load average at the end "
+             f"{os.getloadavg()[0]:.1f} (shared 2-core machine; times include waiting for a core).")
     append_results("CP-net construction, display and XML loading (bench_construction.py)",
                    ["case", "median s", "worst s", "goal s", "verdict"], rows, notes)
 

@@ -21,6 +21,7 @@ Run: ``PYTHONPATH=. python benchmarks/bench_dominance.py`` (a few minutes on 2 c
 from __future__ import annotations
 
 import itertools
+import os
 import sys
 import time
 from pathlib import Path
@@ -124,6 +125,7 @@ def main():
            for name, col, goal in (("median", 6, GOALS["median"]), ("p99", 8, GOALS["p99"]),
                                    ("max", 9, GOALS["max"]))}
     exhausted = sum(r[4] for r in rows)
+    load = os.getloadavg()
     worst = max(r[9] for r in rows)
     notes = (f"n = {N} binary variables, {NETS} nets x {QUERIES_PER_NET} queries per row, each query timed once "
              f"at the default budget (max_visited={DEFAULT_MAX_VISITED}, max_seconds={DEFAULT_MAX_SECONDS}). "
@@ -131,7 +133,9 @@ def main():
              f"({'met' if met['median'] else 'MISSED'}), p99 <= 200 ms ({'met' if met['p99'] else 'MISSED'}), "
              f"worst <= 1 s ({'met' if met['max'] else f'MISSED: worst {worst / 1e3:.2f} s'}), zero budget "
              f"exhaustions ({'met' if not exhausted else f'MISSED: {exhausted}'}). Brute force (reachability "
-             f"over all improving flips) agrees on {checked}/{checked} queries at n = {BRUTE_N}.")
+             f"over all improving flips) agrees on {checked}/{checked} queries at n = {BRUTE_N}. Load average "
+             f"at the end {load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f} on the shared machine (times include "
+             f"waiting for a core).")
     append_results("CP-net dominance queries at n = 40 (bench_dominance.py)",
                    ["in-degree", "pairs", "queries", "dominating", "undecided", "min ms", "median ms",
                     "p90 ms", "p99 ms", "max ms", "median expanded", "max expanded"], rows, notes)

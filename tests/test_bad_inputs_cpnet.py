@@ -4,18 +4,17 @@ Hang-class cases (combinatorial queries, huge tables) run under a per-case
 ``signal.alarm`` timeout, so a regression to a hang fails instead of stalling.
 """
 
+import json
 import signal
+from pathlib import Path
 
 import pytest
 
 from cpnet_lab.cpnet import CPNet, random_cpnet
 from cpnet_lab.errors import CPNetError, CpnetLabError, DataFileError, DominanceUndecided
 
-DINNER = {"domains": {"S": ["f", "v"], "W": ["w", "r"]},
-          "parents": {"S": [], "W": ["S"]},
-          "cpt": {"S": [{"if": {}, "prefer": ["f", "v"]}],
-                  "W": [{"if": {"S": "f"}, "prefer": ["w", "r"]},
-                        {"if": {"S": "v"}, "prefer": ["r", "w"]}]}}
+DATA = Path(__file__).resolve().parent / "data" / "cpnet"
+DINNER = {k: v for k, v in json.loads((DATA / "dinner.json").read_text()).items() if k != "name"}
 
 
 @pytest.fixture
