@@ -13,7 +13,7 @@ import cpnet_lab
 from cpnet_lab import errata
 from cpnet_lab.cpnet import CPNet, random_cpnet
 from cpnet_lab.rng import make_rng
-from cpnet_lab.errors import CPNetError, CyclicCPNetError, DataFileError
+from cpnet_lab.errors import CPNetError, CyclicCPNetError
 
 DATA = Path(__file__).resolve().parent / "data" / "cpnet"
 

@@ -44,6 +44,7 @@ Method, for the query "does ``better`` dominate ``worse``?":
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 import numbers
@@ -397,15 +398,6 @@ class _Part:
         self.failed.add(key)
         return None
 
-    def path(self, flips):
-        """Local states from the start through ``flips``."""
-        state = list(self.start)
-        out = [tuple(state)]
-        for i, v in flips:
-            state[i] = v
-            out.append(tuple(state))
-        return out
-
 
 def _path_weights(children, sizes):
     """``paths[X, Y]``: sum over directed paths X -> ... -> Y of the product of ``|D(C)| - 1`` over
@@ -506,7 +498,7 @@ def search(net, start, target, max_visited=DEFAULT_MAX_VISITED, max_seconds=DEFA
         members = sorted((i for p in relevant_parts(net, start, target) for i in p),
                          key=net._topo_rank.__getitem__)
         part = _Part(net, members, start, target, budget, counters)
-        back = lambda: _Part(net, members, target, start, budget, counters, improving=False)  # noqa: E731
+        back = functools.partial(_Part, net, members, target, start, budget, counters, improving=False)
         comps = part.components(part.start, range(len(members)))
         counters["parts"] = len(comps)
         counters["relevant"] = len(members)
@@ -542,7 +534,7 @@ def _alternate(forward, backward, comp, budget):
     share = 64
     while True:
         for part in (forward, backward):
-            if callable(part):           # built on first use
+            if not isinstance(part, _Part):       # the backward search is built on first use
                 part = backward = part()
             budget.cap = budget.expanded + share
             try:
