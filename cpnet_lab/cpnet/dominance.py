@@ -191,6 +191,7 @@ class _Part:
         self.start = tuple(start[g] for g in members)
         self.target = tuple(target[g] for g in members)
         self.paths, self.exact = _path_weights(self.children, self.size)
+        self.lookup = self._position_table()
         anc = [0] * m
         for i in range(m):
             mask = 1 << i
@@ -201,6 +202,7 @@ class _Part:
         self.target_phi = self.potentials(self.target)
         self.budget, self.counters = budget, counters
         self.failed = set()
+        self.solved = {}          # sub-problem key -> its flips (an AND node may ask again)
 
     def row(self, i, state):
         k = 0
@@ -235,8 +237,33 @@ class _Part:
             groups.setdefault(_find(root, i), []).append(i)
         return sorted((tuple(g) for g in groups.values()), key=len)
 
+    def _position_table(self):
+        """Flat lookup ``table[offset[i] + row * |D(i)| + value]`` of positions (0 for a missing row),
+        with parent indices and multipliers padded for NumPy; None when the tables are too large."""
+        m = len(self.size)
+        spans = [math.prod(self.size[j] for j in ps) * d for ps, d in zip(self.par, self.size)]
+        if sum(spans) > 1 << 22:
+            return None
+        table = np.zeros(sum(spans), dtype=np.int64)
+        offset = np.cumsum([0] + spans[:-1]).astype(np.int64)
+        for i in range(m):
+            for k, p in self.pos[i].items():
+                table[offset[i] + k * self.size[i]: offset[i] + (k + 1) * self.size[i]] = p
+        width = max((len(ps) for ps in self.par), default=0)
+        parents = np.zeros((m, max(width, 1)), dtype=np.intp)
+        mults = np.zeros((m, max(width, 1)), dtype=np.int64)
+        for i, ps in enumerate(self.par):
+            parents[i, :len(ps)] = ps
+            mults[i, :len(ps)] = self.mult[i]
+        return table, offset, parents, mults, np.asarray(self.size, dtype=np.int64)
+
     def potentials(self, state):
         """Per-variable potentials ``phi[Y] = sum_X paths[X, Y] * pos_X(state)`` (int64 vector)."""
+        if self.lookup is not None:
+            table, offset, parents, mults, sizes = self.lookup
+            values = np.asarray(state, dtype=np.int64)
+            rows = (values[parents] * mults).sum(axis=1)
+            return table[offset + rows * sizes + values] @ self.paths
         pos, row = self.pos, self.row
         here = np.zeros(len(state), dtype=np.int64)
         for i, v in enumerate(state):
@@ -339,6 +366,8 @@ class _Part:
         key = (comp, tuple(state[i] for i in comp), tuple(state[j] for j in outside))
         if key in self.failed:
             return None
+        if key in self.solved:
+            return self.solved[key]
         self.budget.spend()
         counters = self.counters
         upper = self.flip_bounds(state, comp)
@@ -363,6 +392,7 @@ class _Part:
                         self.failed.add(key)
                         return None
                     flips += found
+                self.solved[key] = flips
                 return flips
             if not groups:
                 return []
@@ -394,6 +424,7 @@ class _Part:
                     break
                 flips += found
             else:
+                self.solved[key] = flips
                 return flips
         self.failed.add(key)
         return None
