@@ -192,6 +192,7 @@ class _Part:
         self.target = tuple(target[g] for g in members)
         self.paths, self.exact = _path_weights(self.children, self.size)
         self.lookup = self._position_table()
+        self.binary = np.array([d == 2 for d in self.size], dtype=np.int64)
         anc = [0] * m
         for i in range(m):
             mask = 1 << i
@@ -295,16 +296,14 @@ class _Part:
             worse, better = sub, state
             room = -room
         size, exact, pos, row, par = self.size, self.exact, self.pos, self.row, self.par
-        upper, lower = {}, {}
-        for i in comp:
-            differs = worse[i] != better[i]
-            u = int(room[i]) if exact[i] else 1 << 62
-            if size[i] == 2 and (u - differs) % 2:
-                u -= 1
-            if u < differs:
-                return None
-            upper[i] = u
-            lower[i] = int(differs)
+        idx = np.fromiter(comp, dtype=np.intp, count=len(comp))
+        differs = np.fromiter((worse[i] != better[i] for i in comp), dtype=np.int64, count=len(comp))
+        u = np.where(exact[idx], room[idx], 1 << 62)
+        u -= self.binary[idx] & ((u - differs) % 2)        # a binary variable's parity is fixed
+        if np.any(u < differs):
+            return None
+        upper = dict(zip(comp, u.tolist()))
+        lower = dict(zip(comp, differs.tolist()))
         for c in reversed(comp):
             low = lower[c]
             if low > upper[c]:
