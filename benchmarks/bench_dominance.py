@@ -97,7 +97,7 @@ def run_case(max_parents, kind):
                 assert answer is not False, (max_parents, k, better, worse)
     t = np.array(times) * 1e3
     return [f"<= {max_parents}", kind, len(times), yes, undecided, float(t.min()), float(np.median(t)),
-            float(np.percentile(t, 90)), float(np.percentile(t, 99)), float(t.max()),
+            float(np.percentile(t, 90)), float(np.percentile(t, 99)), float(t.max()), int((t > 1e3).sum()),
             int(np.median(expanded)), int(max(expanded))]
 
 
@@ -138,7 +138,7 @@ def main():
              f"waiting for a core).")
     append_results("CP-net dominance queries at n = 40 (bench_dominance.py)",
                    ["in-degree", "pairs", "queries", "dominating", "undecided", "min ms", "median ms",
-                    "p90 ms", "p99 ms", "max ms", "median expanded", "max expanded"], rows, notes)
+                    "p90 ms", "p99 ms", "max ms", "over 1 s", "median expanded", "max expanded"], rows, notes)
 
 
 if __name__ == "__main__":
