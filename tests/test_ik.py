@@ -422,3 +422,25 @@ def test_wrist_centre_on_the_base_axis_holds_q1():
     assert _wrapped_gap(result.q[0, 0], 0.7 + np.pi * back) < 1e-12
     pos, rot = _fk_errors(result.q, position[None], rotation[None])
     assert pos[0] <= 1e-9 and rot[0] <= 1e-7
+
+
+def test_solve_ik_kr210_is_a_drop_in_replay_solver():
+    from cpnet_lab.arm import KR210, forward_kinematics, solve_ik, solve_ik_kr210
+    from cpnet_lab.errors import KinematicsError
+    from cpnet_lab.rng import make_rng
+
+    rng = make_rng(7)
+    q = np.linspace([0.1, 0.2, -0.2, 0.3, 0.5, 0.1], [0.4, 0.3, -0.1, 0.6, 0.8, 0.4], 50)
+    q = q + rng.normal(scale=1e-4, size=q.shape)
+    poses = forward_kinematics(KR210, q).end_effector
+    closed = solve_ik_kr210(KR210, poses, q0=q[0])
+    dls = solve_ik(KR210, poses, q0=q[0])
+    assert closed.all_converged and closed.position_error.max() < 1e-9
+    assert np.abs(closed.q - dls.q).max() < 1e-6
+    assert closed.q.shape == dls.q.shape and closed.iterations.sum() == 0
+    with pytest.raises(KinematicsError, match="full poses"):
+        solve_ik_kr210(KR210, poses[:, :3, 3])
+    far = poses.copy()
+    far[0, :3, 3] = [10.0, 0.0, 0.0]
+    result = solve_ik_kr210(KR210, far)
+    assert not result.converged[0] and np.isinf(result.position_error[0]) and result.converged[1:].all()

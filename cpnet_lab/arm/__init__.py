@@ -18,7 +18,7 @@ from cpnet_lab.arm.dh import (
 from cpnet_lab.arm.arms import HUMAN_ARM, KR210, SUBJECT_STATURE, UPPER_ARM_LENGTH, FOREARM_LENGTH, HAND_LENGTH
 from cpnet_lab.arm.model import build_model, end_effector_frame_id, pinocchio_agreement
 from cpnet_lab.arm.ik import IKResult, solve_ik, solve_ik_numpy
-from cpnet_lab.arm.closed_form import BRANCH_NAMES, KR210IKResult, kr210_ik, kr210_ik_branches
+from cpnet_lab.arm.closed_form import BRANCH_NAMES, KR210IKResult, kr210_ik, kr210_ik_branches, solve_ik_kr210
 from cpnet_lab.arm.drawing import new_3d_axes, draw_arm, draw_dh_frames, draw_workspace, set_equal_aspect
 
 __all__ = [
@@ -27,6 +27,6 @@ __all__ = [
     'geometric_jacobian', 'manipulability', 'sample_workspace',
     'HUMAN_ARM', 'KR210', 'SUBJECT_STATURE', 'UPPER_ARM_LENGTH', 'FOREARM_LENGTH', 'HAND_LENGTH',
     'build_model', 'end_effector_frame_id', 'pinocchio_agreement',
-    'IKResult', 'solve_ik', 'solve_ik_numpy', 'KR210IKResult', 'kr210_ik', 'kr210_ik_branches', 'BRANCH_NAMES',
+    'IKResult', 'solve_ik', 'solve_ik_numpy', 'KR210IKResult', 'kr210_ik', 'kr210_ik_branches', 'solve_ik_kr210', 'BRANCH_NAMES',
     'new_3d_axes', 'draw_arm', 'draw_dh_frames', 'draw_workspace', 'set_equal_aspect',
 ]

@@ -36,9 +36,10 @@ import numpy as np
 from cpnet_lab._checks import as_float_array
 from cpnet_lab.arm.arms import KR210
 from cpnet_lab.arm.dh import DHTable, _has_bool, tip_poses
+from cpnet_lab.arm.ik import IKResult
 from cpnet_lab.errors import KinematicsError
 
-__all__ = ["KR210IKResult", "kr210_ik", "kr210_ik_branches", "BRANCH_NAMES", "STATUSES"]
+__all__ = ["KR210IKResult", "kr210_ik", "kr210_ik_branches", "solve_ik_kr210", "BRANCH_NAMES", "STATUSES"]
 
 #: Branch names by code: ``4 * back + 2 * elbow_down + wrist_flip``.
 BRANCH_NAMES = tuple(f"{s}/{e}/{w}" for s in ("front", "back") for e in ("up", "down") for w in ("noflip", "flip"))
@@ -627,3 +628,48 @@ def kr210_ik_branches(positions, rotations, *, tool=None, dh_table: DHTable = KR
     q[..., multi_turn] = wrapped
     q[~reach] = np.nan
     return q, reach, valid
+
+
+def solve_ik_kr210(dh_table: DHTable, targets, q0=None, *, tol: float = 1e-9) -> IKResult:
+    """:func:`kr210_ik` with the call and result of :func:`~cpnet_lab.arm.solve_ik`.
+
+    A drop-in path solver for replays that take ``solver(dh_table, targets, q0=...)``.
+
+    Parameters
+    ----------
+    dh_table : DHTable
+        The KR210 table (or a table with the same spherical-wrist geometry).
+    targets : array_like, shape (N, 4, 4) or (4, 4)
+        End-effector poses in the base frame, m.
+    q0 : array_like, shape (6,), optional
+        Configuration the first waypoint's branch is chosen nearest to, rad.
+    tol : float, optional
+        Position error, m, below which a waypoint counts as converged.
+
+    Returns
+    -------
+    IKResult
+        ``iterations`` is 0 and ``restarted`` False for every waypoint.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from cpnet_lab.arm import KR210, forward_kinematics
+    >>> pose = forward_kinematics(KR210, np.array([0.1, 0.2, -0.1, 0.3, 0.4, 0.5]))
+    >>> result = solve_ik_kr210(KR210, pose.end_effector[None])
+    >>> bool(result.all_converged), bool(result.position_error.max() < 1e-9)
+    (True, True)
+    """
+    poses = np.asarray(targets, dtype=float) if not isinstance(targets, DHTable) else None
+    if poses is None or poses.shape[-2:] != (4, 4) or poses.ndim not in (2, 3):
+        raise KinematicsError("solve_ik_kr210 needs full poses of shape (N, 4, 4) or (4, 4), got "
+                              f"{getattr(poses, 'shape', type(targets).__name__)}")
+    poses = poses.reshape(-1, 4, 4)
+    result = kr210_ik(poses[:, :3, 3], poses[:, :3, :3], q_prev=q0, dh_table=dh_table)
+    position_error = np.where(result.reachable, result.position_error, np.inf)
+    q = np.where(result.reachable[:, None], result.q, np.nan)
+    n = len(poses)
+    return IKResult(q=q, converged=result.reachable & (position_error <= tol), position_error=position_error,
+                    orientation_error=np.where(result.reachable, result.orientation_error, np.inf),
+                    iterations=np.zeros(n, dtype=int), restarted=np.zeros(n, dtype=bool),
+                    frame=dh_table.end_effector)
