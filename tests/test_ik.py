@@ -1,4 +1,4 @@
-"""Tests of the inverse kinematics of cpnet_lab.arm.kinematics (solve_ik, solve_ik_numpy, Jacobians)."""
+"""Tests of the inverse kinematics of cpnet_lab.arm (solve_ik, solve_ik_numpy, Jacobians)."""
 
 import numpy as np
 import pinocchio as pin

@@ -6,7 +6,7 @@ import pytest
 from cpnet_lab import paths
 from cpnet_lab.recordings.encoding import encode
 from cpnet_lab.errors import CpnetLabError, PlanningError
-from cpnet_lab.arm.kinematics import HUMAN_ARM, KR210, forward_kinematics
+from cpnet_lab.arm import HUMAN_ARM, KR210, forward_kinematics
 from cpnet_lab.planning.metrics import (ARM_FROM_KINECT, MINIMUM_JERK_DIMENSIONLESS_JERK, MINIMUM_JERK_PEAK_TO_MEAN,
                                metrics_table, minimum_jerk, path_metrics, smooth_path, to_arm_frame)
 from cpnet_lab.planning import (KR210_HOME, best_ranked_baseline, check_outcome, decode_outcome, find_outcome,

@@ -17,11 +17,11 @@ continuous path timed like the subject's reaches, and measures it:
   dimensionless jerk, peak-to-mean speed ratio (1.875 for a minimum-jerk
   reach), number of speed peaks, code margin, deviation from the minimum-jerk
   path and joint-space travel of the human arm
-  (:data:`cpnet_lab.arm.kinematics.HUMAN_ARM`, by IK).
+  (:data:`cpnet_lab.arm.HUMAN_ARM`, by IK).
 
 Frames: recordings are in Kinect axes relative to D0 (§2.3: x to the camera's
 left, y up, z along the camera's view).  :func:`to_arm_frame` places them in
-the shoulder frame of :data:`~cpnet_lab.arm.kinematics.HUMAN_ARM` (x forward, y
+the shoulder frame of :data:`~cpnet_lab.arm.HUMAN_ARM` (x forward, y
 left, z up) for a subject facing the camera, with D0 the wrist of the arm at
 its rest posture (:data:`HUMAN_ARM_REST`: hanging, elbow flexed 15°).
 """
@@ -37,7 +37,7 @@ from scipy.signal import find_peaks
 
 from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import PlanningError
-from cpnet_lab.arm.kinematics import HUMAN_ARM, DHTable, forward_kinematics, solve_ik
+from cpnet_lab.arm import HUMAN_ARM, DHTable, forward_kinematics, solve_ik
 # Kinect axes (x camera-left, y up, z camera view) → shoulder frame (x forward, y left, z up) of a
 # subject facing the camera; defined once, with the camera frame, in cpnet_lab.recordings.readers.
 from cpnet_lab.recordings.readers import ARM_FROM_KINECT
@@ -282,7 +282,7 @@ def minimum_jerk(start, target, duration: float = DEFAULT_DURATION, rate: float 
 def rest_posture(dh_table: DHTable = HUMAN_ARM) -> np.ndarray:
     """The arm's rest configuration whose wrist is D0, rad, shape (nq,).
 
-    :data:`HUMAN_ARM_REST` for :data:`~cpnet_lab.arm.kinematics.HUMAN_ARM`, otherwise q = 0 clipped
+    :data:`HUMAN_ARM_REST` for :data:`~cpnet_lab.arm.HUMAN_ARM`, otherwise q = 0 clipped
     to the joint limits.
 
     Examples
@@ -309,7 +309,7 @@ def to_arm_frame(positions, dh_table: DHTable = HUMAN_ARM, rotation=ARM_FROM_KIN
     positions : array_like, shape (M, 3)
         m, relative to D0, Kinect axes.
     dh_table : DHTable, optional
-        The arm (default :data:`~cpnet_lab.arm.kinematics.HUMAN_ARM`).
+        The arm (default :data:`~cpnet_lab.arm.HUMAN_ARM`).
     rotation : array_like, shape (3, 3), optional
         Kinect axes to the shoulder frame (default :data:`ARM_FROM_KINECT`).
     rest : array_like, shape (nq,), optional

@@ -76,7 +76,7 @@ def map_to_robot(path: SmoothPath, dh_table: DHTable = KR210, scale: float = DEF
     path : SmoothPath
         Wrist path (m, D0-relative, Kinect axes).
     dh_table : DHTable, optional
-        The robot (default :data:`~cpnet_lab.arm.kinematics.KR210`).
+        The robot (default :data:`~cpnet_lab.arm.KR210`).
     scale : float, optional
         Positive scale factor of the human path.
     home : array_like, shape (nq,), optional
@@ -225,7 +225,7 @@ def replay(path, dh_table: DHTable | None = None, q0=None, rotation=ARM_FROM_KIN
         :class:`SmoothPath` (D0-relative wrist path) by wrist position on the
         human arm (placed by :func:`cpnet_lab.planning.metrics.to_arm_frame`).
     dh_table : DHTable, optional
-        For a SmoothPath: the arm, default :data:`~cpnet_lab.arm.kinematics.HUMAN_ARM`.
+        For a SmoothPath: the arm, default :data:`~cpnet_lab.arm.HUMAN_ARM`.
     q0 : array_like, shape (nq,), optional
         Start configuration (default the RobotPath's ``home``; for the arm its
         rest posture :func:`~cpnet_lab.planning.metrics.rest_posture`, whose wrist is D0).

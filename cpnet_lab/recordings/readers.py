@@ -22,7 +22,7 @@ frame, with columns
 :func:`read_recording` picks the reader; this module also gathers the readers
 and the reader-side steps of the chain (:mod:`cpnet_lab.recordings.segmentation`)
 in one namespace.  :data:`ARM_FROM_KINECT` is the one rotation from the paper's Kinect
-frame to the shoulder frame of :data:`cpnet_lab.arm.kinematics.HUMAN_ARM` for a
+frame to the shoulder frame of :data:`cpnet_lab.arm.HUMAN_ARM` for a
 subject facing the sensor.  No input file is ever modified.
 """
 
@@ -67,7 +67,7 @@ __all__ = [
 ]
 
 #: Rotation from the paper's Kinect frame (X left as seen from the sensor, Y up, Z the direction the
-#: camera faces) to the shoulder frame of :data:`cpnet_lab.arm.kinematics.HUMAN_ARM` (x forward, y left,
+#: camera faces) to the shoulder frame of :data:`cpnet_lab.arm.HUMAN_ARM` (x forward, y left,
 #: z up) of a subject facing the sensor: forward = −Z, left = −X, up = +Y.  ``p_arm = R @ p_kinect``
 #: for directions; its transpose maps shoulder-frame directions to the Kinect frame.
 ARM_FROM_KINECT = np.array([[0.0, 0.0, -1.0],
