@@ -3,29 +3,78 @@
 #   make test        unit tests, then every notebook under nbmake
 #   make lab         JupyterLab on notebooks/ (token authentication on)
 #   make bench       run benchmarks/, appending results to benchmarks/RESULTS.md
+#   make lock        re-resolve environment.txt on every supported Python (needs all of them)
 # Each target creates .venv from environment.txt if it is missing or stale
-# (VENV=/some/dir puts the environment elsewhere; PYTHON=... picks the interpreter, 3.11 required).
+# (VENV=/some/dir puts the environment elsewhere).
+#
+# Interpreter: PYTHON=... if given (a name on PATH or a path), otherwise the newest supported
+# python3.x on PATH that runs.  A pyenv shim of an installed but inactive version is followed
+# to that version when named explicitly (PYTHON=python3.12).
 
-PYTHON ?= $(shell command -v python3.11 || command -v python3)
+SUPPORTED_PYTHONS := 3.13 3.12 3.11
+
+# $(call resolve_python,NAME): absolute path of a working interpreter called NAME, or nothing.
+resolve_python = $(shell p='$(1)'; \
+    if "$$p" -c '' >/dev/null 2>&1; then "$$p" -c 'import sys; print(sys.executable)'; \
+    elif [ "$(2)" = follow-pyenv ] && command -v pyenv >/dev/null 2>&1; then \
+        for v in $$(pyenv whence "$$p" 2>/dev/null); do x="$$(pyenv root)/versions/$$v/bin/$$p"; \
+            if "$$x" -c '' >/dev/null 2>&1; then echo "$$x"; break; fi; done; fi)
+
+ifdef PYTHON
+PYTHON_EXE := $(call resolve_python,$(PYTHON),follow-pyenv)
+ifeq ($(PYTHON_EXE),)
+$(error PYTHON=$(PYTHON) does not run here; supported: Python $(SUPPORTED_PYTHONS))
+endif
+else
+PYTHON_EXE := $(firstword $(foreach v,$(SUPPORTED_PYTHONS),$(call resolve_python,python$(v))))
+ifeq ($(PYTHON_EXE),)
+$(error No supported Python on PATH: install one of Python $(SUPPORTED_PYTHONS) or set PYTHON=/path/to/python3.x)
+endif
+PYTHON := $(PYTHON_EXE)
+endif
+PYVER := $(shell "$(PYTHON_EXE)" -c 'import sys; print("%d.%d" % sys.version_info[:2])')
+ifeq ($(filter $(PYVER),$(SUPPORTED_PYTHONS)),)
+$(error $(PYTHON) is Python $(PYVER); cpnet_lab supports Python $(SUPPORTED_PYTHONS) (environment.txt is resolved for those). Set PYTHON=python3.13, python3.12 or python3.11)
+endif
+
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.cpnet_lab-installed
+PIP_VERSION := 24.3.1
 NOTEBOOKS := $(sort $(wildcard notebooks/[0-9][0-9]_*.ipynb))
 export MPLBACKEND := Agg
 export PYTHONHASHSEED := 0
 
-.PHONY: venv test unit notebooks reproduce lab bench check-figures raw-data clean
+.PHONY: venv test unit notebooks reproduce lab bench check-figures raw-data clean lock which-python supported-pythons
 
 venv: $(STAMP)
 
+# "X.Y /path/to/python" of the interpreter this invocation uses; the supported versions (for .ci/).
+which-python:
+	@echo "$(PYVER) $(PYTHON_EXE)"
+supported-pythons:
+	@echo "$(SUPPORTED_PYTHONS)"
+
+# A venv of another Python version is rebuilt (--clear); the stamp records the version it was made for.
 $(STAMP): environment.txt pyproject.toml
-	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11))' || \
-	    { echo "environment.txt is resolved for Python 3.11; $(PYTHON) is $$($(PYTHON) -V 2>&1). Set PYTHON=/path/to/python3.11."; exit 1; }
-	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade "pip==24.3.1"
+	@echo "Python $(PYVER) ($(PYTHON_EXE)) -> $(VENV)"
+	@if [ -x $(BIN)/python ] && [ "$$($(BIN)/python -c 'import sys; print("%d.%d" % sys.version_info[:2])' 2>/dev/null)" != "$(PYVER)" ]; then \
+	    echo "$(VENV) holds another Python version; rebuilding it for Python $(PYVER)."; \
+	    "$(PYTHON_EXE)" -m venv --clear $(VENV); fi
+	@test -x $(BIN)/python || "$(PYTHON_EXE)" -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade "pip==$(PIP_VERSION)"
 	$(BIN)/python -m pip install --quiet -r environment.txt
 	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
-	@touch $(STAMP)
+	@echo "$(PYVER)" > $(STAMP)
+
+# Re-resolve the pins: for each supported Python, a clean temporary venv gets pyproject.toml's
+# dependencies and all its extras (newest versions), and pip freeze is merged into environment.txt
+# (a pin that differs between versions carries a python_version marker).  Needs every supported
+# Python; name them with LOCK_PYTHONS="python3.11 /opt/py312/bin/python3.12 ..." if not on PATH.
+LOCK_PYTHONS ?= $(foreach v,$(SUPPORTED_PYTHONS),python$(v))
+lock:
+	"$(PYTHON_EXE)" .ci/lock.py --pip "$(PIP_VERSION)" --out environment.txt \
+	    $(foreach p,$(LOCK_PYTHONS),"$(or $(call resolve_python,$(p),follow-pyenv),$(p))")
 
 test: unit notebooks
 

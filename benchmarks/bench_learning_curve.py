@@ -1,6 +1,6 @@
 """Benchmark: a learning curve of 20 sizes x 20 planted nets per learner in <= 60 s.
 
-Runs :func:`cpnet_lab.validation.experiments.learning_curve` on 9-variable planted nets
+Runs :func:`cpnet_lab.validation.learning_curve` on 9-variable planted nets
 (in-degree <= 2, the paper's size), the paper's ranking design, 20 training
 sizes from 10 to 500 comparisons, once per learner, and reports the wall time
 of each whole curve (sampling, learning and all metrics) plus the median
@@ -16,7 +16,7 @@ import time
 import numpy as np
 
 from common import append_results
-from cpnet_lab.validation import experiments as validation
+from cpnet_lab import validation
 
 SIZES = [int(s) for s in np.unique(np.geomspace(10, 500, 20).round().astype(int))]
 GOAL_SECONDS = 60.0

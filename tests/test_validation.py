@@ -1,4 +1,4 @@
-"""Tests of cpnet_lab.validation.experiments: planted nets, sampling, noise, metrics, the consistency learner."""
+"""Tests of cpnet_lab.validation: planted nets, sampling, noise, metrics, the consistency learner."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from cpnet_lab import errata
-from cpnet_lab.validation import experiments as v
+from cpnet_lab import validation as v
 from cpnet_lab.errors import CPNetError, CpnetLabError, CyclicCPNetError, InputError, LearningError
 
 

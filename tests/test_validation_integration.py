@@ -1,4 +1,4 @@
-"""cpnet_lab.validation.experiments against the CP-net core, the preference database and Alg. 2.
+"""cpnet_lab.validation against the CP-net core, the preference database and Alg. 2.
 
 These tests need the modules other stages provide; each is skipped with an
 explicit reason if its module is absent.
@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cpnet_lab.validation import experiments as v
+from cpnet_lab import validation as v
 from cpnet_lab.errors import InputError, LearningError
 from cpnet_lab.rng import make_rng
 

@@ -1,541 +1,52 @@
-"""Binary acyclic CP-nets as arrays, and a second, consistency-based learner.
+"""The learners the validation stage compares, behind one call, :func:`learn`.
 
-This module supports :mod:`cpnet_lab.validation.experiments`, the entry module of the
-validation stage; import from there.  It holds
+* ``"alg2"``: the paper's Alg. 2 + Alg. 3 (:func:`cpnet_lab.learning.learn_cpnet`) with
+  the thresholds :data:`ALG2_DEFAULTS` unless told otherwise;
+* ``"alg2_vote"``: the same with Alg. 3 read as a ceteris-paribus vote
+  (``cpt_rule="pairwise_vote"``);
+* ``"consistency"``: :func:`learn_consistent_cpnet`, a learner in the line of Dimopoulos,
+  Michael and Athienitou (IJCAI 2009, "Ceteris paribus preference elicitation with
+  predictive guarantees"), which builds an acyclic CP-net of in-degree at most
+  ``max_parents`` layer by layer, placing at each step a variable whose examples are
+  explained by the smallest parent set drawn from the variables already placed.
 
-* :class:`TableNet`, a binary acyclic CP-net stored as parent index tuples and
-  one preferred-value array per variable, fast enough to orient thousands of
-  comparisons per millisecond.  It converts to and from the
-  :class:`cpnet_lab.cpnet.network.CPNet` dictionary format, so every metric accepts the
-  output of any learner;
-* :func:`learn_consistent_cpnet`, a learner in the line of Dimopoulos, Michael
-  and Athienitou (IJCAI 2009, "Ceteris paribus preference elicitation with
-  predictive guarantees"): it builds an acyclic CP-net of in-degree at most
-  ``max_parents`` layer by layer, placing at each step a variable whose
-  examples can be explained by the smallest parent set drawn from the
-  variables already placed.
+Footing of the consistency learner: if an acyclic CP-net entails ``o > o'`` and ``X``
+is a variable on which the outcomes differ while they agree on every ancestor of ``X``,
+then the CPT of ``X`` prefers ``o[X]`` in the parent context of ``o`` (proof in
+:func:`learn_consistent_cpnet`).  For a swap comparison the condition is also
+sufficient, so on swap data the learner returns a net that *entails* every comparison
+whenever a net of in-degree ``<= max_parents`` does; on general comparisons the
+learned net's ordering query (:meth:`TableNet.orient`) reproduces every comparison
+whenever one exists.  The parent sets are smallest per layer, not globally smallest
+(that problem is NP-hard); ``tolerance`` admits a fraction of violated examples.
 
-Footing of the learner
-----------------------
-Lemma (proved in the docstring of :func:`learn_consistent_cpnet`): if an
-acyclic CP-net entails ``o > o'`` and ``X`` is a variable on which the two
-outcomes differ while they agree on every ancestor of ``X``, then the CPT of
-``X`` prefers ``o[X]`` to ``o'[X]`` in the parent context of ``o``.  For a swap
-comparison (one differing variable) the condition is also sufficient, so on
-swap data the learner returns a net that *entails* every comparison whenever a
-net of in-degree ``<= max_parents`` does; on general comparisons it returns a
-net whose ordering query (see :meth:`TableNet.orient`) reproduces every
-comparison whenever one exists.  The greedy layering never gets stuck when a
-consistent net exists (Dimopoulos et al.'s argument), but the parent sets it
-picks are smallest per layer, not globally smallest: that problem is NP-hard
-(same paper).  With noisy data ``tolerance`` admits a fraction of violated
-examples per variable.
+Examples
+--------
+>>> from cpnet_lab.validation import planted_cpnet, sample_swaps, learn, structural_hamming_distance
+>>> truth = planted_cpnet(n_variables=5, max_parents=1, seed=4)
+>>> train = sample_swaps(truth, 80, seed=5)                  # all 5 * 2**4 swaps
+>>> learned = learn("consistency", train, max_parents=1)
+>>> learned.diagnostics["consistent"], structural_hamming_distance(truth, learned)
+(True, 0)
+>>> sorted(learn("alg2", train).domains) == list(truth.variables)
+True
 """
 
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from cpnet_lab.errata import Erratum
-from cpnet_lab.errors import CPNetError, CyclicCPNetError, InputError, LearningError
+from cpnet_lab.errors import LearningError
+from cpnet_lab.learning import learn_cpnet
+from cpnet_lab.validation.tables import Comparisons, TableNet, _context_codes, comparisons_from_database, \
+    to_preference_database
 
-__all__ = [
-    "TableNet",
-    "Comparisons",
-    "learn_consistent_cpnet",
-    "ERRATA",
-]
+__all__ = ["learn_consistent_cpnet", "LEARNERS", "ALG2_DEFAULTS", "learn"]
 
-ERRATA = (
-    Erratum(
-        key="validation-consistency-learner-nonswap",
-        where="beyond the paper (second learner); Dimopoulos et al. 2009",
-        kind="interpretation",
-        paper="Dimopoulos et al. learn acyclic CP-nets from comparisons under an entailment assumption",
-        ours=("swap comparisons are used exactly (consistency = entailment); a non-swap comparison "
-              "o > o' constrains only the first of its differing variables placed in the layering, "
-              "which must prefer o's value in o's parent context"),
-        why=("this is a necessary condition of entailment for any acyclic net (the differing "
-             "variable has no differing ancestor), and the one the greedy layering can check; "
-             "the learned net then reproduces every comparison under the ordering query"),
-    ),
-    Erratum(
-        key="validation-consistency-learner-defaults",
-        where="beyond the paper (second learner)",
-        kind="interpretation",
-        paper="a consistent net must orient every example; contexts never seen are unconstrained",
-        ours=("a CPT row with no example copies the variable's majority preference over all its "
-              "examples, 1 > 0 on a tie; with tolerance > 0 each context takes its majority value"),
-        why="keeps the learned CPT complete so the optimum and every comparison are defined",
-    ),
-)
 
-
-def _names(attributes, what="attributes") -> tuple[str, ...]:
-    names = tuple(attributes)
-    if not names:
-        raise InputError(f"{what} must name at least one variable")
-    if any(not isinstance(a, str) or not a for a in names):
-        raise InputError(f"{what} must be non-empty strings, got {names!r}")
-    if len(set(names)) != len(names):
-        raise InputError(f"{what} has duplicate names: {names!r}")
-    return names
-
-
-def _binary_matrix(values, n_columns: int, field_name: str) -> np.ndarray:
-    array = np.asarray(values)
-    if array.ndim == 1 and n_columns and array.size == 0:
-        array = array.reshape(0, n_columns)
-    if array.ndim != 2 or array.shape[1] != n_columns:
-        raise InputError(f"{field_name} must have shape (m, {n_columns}), got {array.shape}")
-    if array.size and not np.isin(array, (0, 1)).all():
-        bad = array[~np.isin(array, (0, 1))].ravel()[0]
-        raise InputError(f"{field_name} must hold only 0 and 1, found {bad!r}")
-    return array.astype(np.int8)
-
-
-@dataclass(frozen=True, eq=False)
-class Comparisons:
-    """A set of pairwise comparisons of binary outcomes, ``better[r] > worse[r]``.
-
-    Attributes
-    ----------
-    better, worse : numpy.ndarray of int8, shape (m, n)
-        Row ``r`` says outcome ``better[r]`` is preferred to ``worse[r]``.
-    attributes : tuple of str
-        The ``n`` variable names, in column order.
-
-    The arrays are copied and made read-only on construction, so nothing a
-    caller passes in is ever modified.
-    """
-
-    better: np.ndarray
-    worse: np.ndarray
-    attributes: tuple
-
-    def __post_init__(self):
-        names = _names(self.attributes)
-        better = _binary_matrix(self.better, len(names), "better").copy()
-        worse = _binary_matrix(self.worse, len(names), "worse").copy()
-        if better.shape != worse.shape:
-            raise InputError(f"better has {better.shape[0]} rows but worse has {worse.shape[0]}")
-        equal = np.flatnonzero((better == worse).all(axis=1))
-        if equal.size:
-            raise InputError(f"comparison {int(equal[0])} compares an outcome with itself")
-        better.flags.writeable = False
-        worse.flags.writeable = False
-        object.__setattr__(self, "attributes", names)
-        object.__setattr__(self, "better", better)
-        object.__setattr__(self, "worse", worse)
-
-    def __len__(self) -> int:
-        return int(self.better.shape[0])
-
-    @property
-    def n_variables(self) -> int:
-        """Number of attributes ``n``."""
-        return len(self.attributes)
-
-    def subset(self, rows) -> "Comparisons":
-        """Return the comparisons at integer or boolean index ``rows`` (a new object).
-
-        Parameters
-        ----------
-        rows : array_like of int or bool
-
-        Returns
-        -------
-        Comparisons
-        """
-        rows = np.asarray(rows)
-        return Comparisons(self.better[rows], self.worse[rows], self.attributes)
-
-    def concat(self, other: "Comparisons") -> "Comparisons":
-        """Return ``self`` followed by ``other`` (same attributes required).
-
-        Parameters
-        ----------
-        other : Comparisons
-
-        Returns
-        -------
-        Comparisons
-        """
-        if other.attributes != self.attributes:
-            raise InputError(f"cannot join comparisons over {self.attributes} and {other.attributes}")
-        return Comparisons(np.vstack([self.better, other.better]),
-                           np.vstack([self.worse, other.worse]), self.attributes)
-
-    def is_swap(self) -> np.ndarray:
-        """Boolean array, shape (m,): True where the two outcomes differ in exactly one variable.
-
-        Returns
-        -------
-        numpy.ndarray of bool, shape (m,)
-        """
-        return (self.better != self.worse).sum(axis=1) == 1
-
-
-def _context_codes(outcomes: np.ndarray, parent_indices) -> np.ndarray:
-    """Integer code ``sum_j outcomes[:, p_j] << j`` of each row's parent context."""
-    if len(parent_indices) == 0:
-        return np.zeros(outcomes.shape[0], dtype=np.int64)
-    weights = np.left_shift(1, np.arange(len(parent_indices), dtype=np.int64))
-    return outcomes[:, list(parent_indices)].astype(np.int64) @ weights
-
-
-@dataclass(frozen=True, eq=False)
-class TableNet:
-    """A binary CP-net stored as arrays.
-
-    Attributes
-    ----------
-    variables : tuple of str
-        Variable names; outcomes are 0/1 vectors in this order.
-    parents : tuple of tuple of int
-        ``parents[i]`` are the indices of the parents of variable ``i``.
-    tables : tuple of numpy.ndarray of int8
-        ``tables[i][c]`` is the preferred value (0 or 1) of variable ``i`` in
-        the parent context with code ``c = sum_j o[parents[i][j]] << j``, or
-        ``-1`` where the CPT says nothing (incomplete nets).
-    """
-
-    variables: tuple
-    parents: tuple
-    tables: tuple = field(repr=False)
-
-    def __post_init__(self):
-        names = _names(self.variables, "variables")
-        n = len(names)
-        if len(self.parents) != n or len(self.tables) != n:
-            raise CPNetError(f"need one parent tuple and one table per variable ({n}), got "
-                             f"{len(self.parents)} and {len(self.tables)}")
-        parents, tables = [], []
-        for i, (pa, table) in enumerate(zip(self.parents, self.tables)):
-            pa = tuple(int(p) for p in pa)
-            if any(p < 0 or p >= n or p == i for p in pa) or len(set(pa)) != len(pa):
-                raise CPNetError(f"parents of {names[i]!r} must be distinct indices of other variables, got {pa}")
-            table = np.asarray(table, dtype=np.int8).copy()
-            if table.shape != (2 ** len(pa),) or not np.isin(table, (-1, 0, 1)).all():
-                raise CPNetError(f"table of {names[i]!r} must be 2**{len(pa)} entries in {{-1, 0, 1}}")
-            table.flags.writeable = False
-            parents.append(pa)
-            tables.append(table)
-        object.__setattr__(self, "variables", names)
-        object.__setattr__(self, "parents", tuple(parents))
-        object.__setattr__(self, "tables", tuple(tables))
-
-    # ------------------------------------------------------------------ structure
-    @property
-    def n(self) -> int:
-        """Number of variables."""
-        return len(self.variables)
-
-    def edges(self) -> set[tuple[int, int]]:
-        """Directed edges ``(parent_index, child_index)``.
-
-        Returns
-        -------
-        set of (int, int)
-        """
-        return {(p, i) for i, pa in enumerate(self.parents) for p in pa}
-
-    def named_edges(self) -> set[tuple[str, str]]:
-        """Directed edges as ``(parent_name, child_name)``.
-
-        Returns
-        -------
-        set of (str, str)
-        """
-        return {(self.variables[p], self.variables[c]) for p, c in self.edges()}
-
-    def order(self) -> tuple[int, ...]:
-        """Canonical topological order (Kahn's algorithm, smallest index first).
-
-        Returns
-        -------
-        tuple of int
-
-        Raises
-        ------
-        CyclicCPNetError
-            If the dependency graph has a cycle.
-        """
-        indegree = [len(pa) for pa in self.parents]
-        children = [[] for _ in range(self.n)]
-        for p, c in sorted(self.edges()):
-            children[p].append(c)
-        ready = sorted(i for i in range(self.n) if indegree[i] == 0)
-        order = []
-        while ready:
-            node = ready.pop(0)
-            order.append(node)
-            for c in children[node]:
-                indegree[c] -= 1
-                if indegree[c] == 0:
-                    ready.append(c)
-            ready.sort()
-        if len(order) != self.n:
-            stuck = [self.variables[i] for i in range(self.n) if i not in order]
-            raise CyclicCPNetError(f"the CP-net over {self.variables} has a cycle through {stuck}")
-        return tuple(order)
-
-    # ------------------------------------------------------------------ queries
-    def preferred(self, outcomes, variable: int) -> np.ndarray:
-        """Preferred value of one variable in the parent context of each outcome.
-
-        Parameters
-        ----------
-        outcomes : array_like of 0/1, shape (m, n)
-        variable : int
-            Variable index.
-
-        Returns
-        -------
-        numpy.ndarray of int8, shape (m,)
-            0 or 1, or -1 where the CPT row is missing.
-        """
-        outcomes = np.asarray(outcomes)
-        return self.tables[variable][_context_codes(outcomes, self.parents[variable])]
-
-    def orient(self, first, second, order=None) -> np.ndarray:
-        """Ordering query: which of two outcomes the net ranks higher.
-
-        At the first variable, in :meth:`order`, on which the outcomes differ,
-        they agree on all the variable's ancestors, so the CPT decides.  The
-        answer agrees with dominance whenever one outcome dominates the other
-        (and is exactly dominance for swaps); for incomparable pairs it is the
-        verdict of one linear extension.
-
-        Parameters
-        ----------
-        first, second : array_like of 0/1, shape (m, n)
-        order : sequence of int or str, optional
-            A topological order to scan instead of the canonical one (e.g.
-            the placement order of :func:`learn_consistent_cpnet`).
-
-        Returns
-        -------
-        numpy.ndarray of int8, shape (m,)
-            ``+1`` if ``first`` is ranked higher, ``-1`` if ``second`` is, ``0``
-            if the outcomes are equal or the deciding CPT row is missing.
-        """
-        first = np.asarray(first)
-        second = np.asarray(second)
-        verdict = np.zeros(first.shape[0], dtype=np.int8)
-        open_rows = np.ones(first.shape[0], dtype=bool)
-        for var in self._checked_order(order):
-            differs = open_rows & (first[:, var] != second[:, var])
-            if not differs.any():
-                continue
-            rows = np.flatnonzero(differs)
-            best = self.preferred(first[rows], var)
-            verdict[rows] = np.where(best < 0, 0, np.where(best == first[rows, var], 1, -1))
-            open_rows[rows] = False
-            if not open_rows.any():
-                break
-        return verdict
-
-    def _checked_order(self, order) -> tuple[int, ...]:
-        if order is None:
-            return self.order()
-        index = {name: i for i, name in enumerate(self.variables)}
-        try:
-            order = tuple(index[v] if isinstance(v, str) else int(v) for v in order)
-        except KeyError as exc:
-            raise CPNetError(f"order names unknown variable {exc.args[0]!r}") from None
-        if sorted(order) != list(range(self.n)):
-            raise CPNetError(f"order must list each of the {self.n} variables once, got {order}")
-        position = {v: i for i, v in enumerate(order)}
-        for parent, child in self.edges():
-            if position[parent] > position[child]:
-                raise CPNetError(f"order puts {self.variables[child]!r} before its parent "
-                                 f"{self.variables[parent]!r}: not topological")
-        return order
-
-    def optimum(self) -> tuple[np.ndarray, int]:
-        """The most preferred outcome, by a forward sweep in topological order.
-
-        Returns
-        -------
-        outcome : numpy.ndarray of int8, shape (n,)
-        undetermined : int
-            Number of variables whose CPT row was missing on the sweep (their
-            value is set to 0 to continue).
-        """
-        outcome = np.zeros(self.n, dtype=np.int8)
-        undetermined = 0
-        for var in self.order():
-            best = int(self.preferred(outcome[None, :], var)[0])
-            if best < 0:
-                undetermined += 1
-                best = 0
-            outcome[var] = best
-        return outcome, undetermined
-
-    def utility_weights(self, rng) -> np.ndarray:
-        """Random weights ``w`` with ``w[X] > sum of w over X's children``.
-
-        With them ``u(o) = sum_X w[X] * [o[X] is preferred given o[Pa(X)]]``
-        increases on every improving flip (the flip gains ``w[X]`` and loses at
-        most the children's weights), so sorting by ``u`` gives a linear
-        extension of the order the net induces.
-
-        Parameters
-        ----------
-        rng : numpy.random.Generator
-            From :func:`cpnet_lab.rng.make_rng`.
-
-        Returns
-        -------
-        numpy.ndarray of float, shape (n,)
-        """
-        children = [[] for _ in range(self.n)]
-        for p, c in self.edges():
-            children[p].append(c)
-        weights = np.zeros(self.n)
-        for var in reversed(self.order()):
-            weights[var] = sum(weights[c] for c in children[var]) + rng.uniform(0.5, 1.5)
-        return weights
-
-    def utility(self, outcomes, weights) -> np.ndarray:
-        """``u(o)`` of :meth:`utility_weights` for each row of ``outcomes``, shape (m,).
-
-        Parameters
-        ----------
-        outcomes : numpy.ndarray of int, shape (m, n)
-            Binary outcomes, one per row.
-        weights : numpy.ndarray, shape (n,)
-            From :meth:`utility_weights`.
-
-        Returns
-        -------
-        numpy.ndarray of float, shape (m,)
-        """
-        outcomes = np.asarray(outcomes)
-        total = np.zeros(outcomes.shape[0])
-        for var in range(self.n):
-            total += weights[var] * (self.preferred(outcomes, var) == outcomes[:, var])
-        return total
-
-    # ------------------------------------------------------------------ conversion
-    def to_dict(self) -> dict:
-        """The :class:`cpnet_lab.cpnet.network.CPNet` dictionary (domains, parents, cpt).
-
-        Returns
-        -------
-        dict
-        """
-        domains = {name: [0, 1] for name in self.variables}
-        parents = {name: [self.variables[p] for p in pa] for name, pa in zip(self.variables, self.parents)}
-        cpt = {}
-        for name, pa, table in zip(self.variables, self.parents, self.tables):
-            rows = []
-            for code, best in enumerate(table):
-                if best < 0:
-                    continue
-                condition = {self.variables[p]: (code >> j) & 1 for j, p in enumerate(pa)}
-                rows.append({"if": condition, "prefer": [int(best), 1 - int(best)]})
-            cpt[name] = rows
-        return {"domains": domains, "parents": parents, "cpt": cpt}
-
-    def is_complete(self) -> bool:
-        """True if every CPT row is defined.
-
-        Returns
-        -------
-        bool
-        """
-        return all((table >= 0).all() for table in self.tables)
-
-    def to_cpnet(self):
-        """Build a :class:`cpnet_lab.cpnet.network.CPNet` (``incomplete=True`` if rows are missing).
-
-        Returns
-        -------
-        cpnet_lab.cpnet.network.CPNet
-        """
-        from cpnet_lab.cpnet.network import CPNet
-
-        spec = self.to_dict()
-        return CPNet(spec["domains"], spec["parents"], spec["cpt"], incomplete=not self.is_complete())
-
-    @classmethod
-    def from_spec(cls, net, variables=None) -> "TableNet":
-        """Read a CP-net given as a :class:`TableNet`, a ``CPNet`` or its dictionary.
-
-        Parameters
-        ----------
-        net : TableNet, CPNet or dict
-            A dict needs ``parents`` and ``cpt`` (and ``domains``, each ``[0, 1]``).
-            A CPT row ``{"if": {...}, "prefer": [best, worst]}`` may condition on
-            a subset of the parents; it then fills every matching context.
-        variables : sequence of str, optional
-            Variable order to use; default the net's own order.  Must be the
-            same set of names.
-
-        Returns
-        -------
-        TableNet
-
-        Raises
-        ------
-        CPNetError
-            For non-binary domains, unknown names or contradictory rows.
-        """
-        if isinstance(net, TableNet):
-            spec = net.to_dict() if variables is not None else None
-            if spec is None:
-                return net
-        elif isinstance(net, dict):
-            spec = net
-        elif hasattr(net, "to_dict"):
-            spec = net.to_dict()
-        else:
-            raise CPNetError(f"cannot read a CP-net from a {type(net).__name__}")
-        if "parents" not in spec or "cpt" not in spec:
-            raise CPNetError("a CP-net dict needs 'parents' and 'cpt' fields")
-        own = list(spec.get("domains") or spec["parents"])
-        for name in spec["cpt"]:
-            if name not in own:
-                own.append(name)
-        names = tuple(variables) if variables is not None else tuple(own)
-        if set(names) != set(own):
-            raise CPNetError(f"variables {sorted(names)} do not match the net's {sorted(own)}")
-        index = {name: i for i, name in enumerate(names)}
-        for name, dom in (spec.get("domains") or {}).items():
-            if sorted(dom) != [0, 1]:
-                raise CPNetError(f"domain of {name!r} must be [0, 1] for validation, got {dom!r}")
-        parents, tables = [], []
-        for name in names:
-            pa_names = list(spec["parents"].get(name, []))
-            unknown = [p for p in pa_names if p not in index]
-            if unknown:
-                raise CPNetError(f"parents {unknown} of {name!r} are not variables of the net")
-            pa = tuple(index[p] for p in pa_names)
-            table = np.full(2 ** len(pa), -1, dtype=np.int8)
-            for row_number, row in enumerate(spec["cpt"].get(name, [])):
-                condition = dict(row.get("if") or {})
-                stray = [c for c in condition if c not in pa_names]
-                if stray:
-                    raise CPNetError(f"cpt[{name!r}][{row_number}] conditions on {stray}, not parents of {name!r}")
-                prefer = list(row.get("prefer", []))
-                if not prefer or prefer[0] not in (0, 1):
-                    raise CPNetError(f"cpt[{name!r}][{row_number}]['prefer'] must start with 0 or 1, got {prefer!r}")
-                for code in range(table.size):
-                    if all(((code >> j) & 1) == condition[p] for j, p in enumerate(pa_names) if p in condition):
-                        if table[code] >= 0 and table[code] != prefer[0]:
-                            raise CPNetError(f"cpt[{name!r}] has contradictory rows for context code {code}")
-                        table[code] = prefer[0]
-            parents.append(pa)
-            tables.append(table)
-        return cls(names, tuple(parents), tuple(tables))
-
-
-# ---------------------------------------------------------------------- learner
 def _violations(labels: np.ndarray, codes: np.ndarray, n_codes: int):
     """Minority counts per context and the majority table (ties -> -1)."""
     counts = np.bincount(codes * 2 + labels, minlength=2 * n_codes).reshape(n_codes, 2)
@@ -664,3 +175,90 @@ def learn_consistent_cpnet(comparisons: Comparisons, max_parents: int = 2, toler
     except AttributeError:
         object.__setattr__(result, "diagnostics", diagnostics)
     return result
+
+
+#: Thresholds used for Alg. 2 when the caller gives none (the paper prints no values).
+ALG2_DEFAULTS = {"alpha1": 0.1, "alpha2": 0.6}
+
+
+def _learn_alg2(train: Comparisons, **options):
+    return learn_cpnet(to_preference_database(train), **{**ALG2_DEFAULTS, **options})
+
+
+def _learn_alg2_vote(train: Comparisons, **options):
+    return _learn_alg2(train, **{"cpt_rule": "pairwise_vote", **options})
+
+
+def _learn_consistency(train: Comparisons, **options):
+    return learn_consistent_cpnet(train, **options)
+
+
+#: Learners compared by the experiments: name -> function(Comparisons, **options) -> CPNet.
+#: ``"alg2"`` is Alg. 2 + Alg. 3 as printed; ``"alg2_vote"`` is Alg. 2 with the learning
+#: module's ceteris-paribus ``cpt_rule="pairwise_vote"`` reading of Alg. 3.
+LEARNERS = {"alg2": _learn_alg2, "alg2_vote": _learn_alg2_vote, "consistency": _learn_consistency}
+
+
+def learn(name: str, train, attributes=None, **options):
+    """Run learner ``name`` on training comparisons.
+
+    Parameters
+    ----------
+    name : {"alg2", "alg2_vote", "consistency"}
+        ``"alg2"``: the paper's Alg. 2 + Alg. 3 (:func:`cpnet_lab.learning.learn_cpnet`,
+        options ``alpha1``, ``alpha2``, ...); ``"alg2_vote"``: the same with
+        Alg. 3 read as a ceteris-paribus vote; ``"consistency"``:
+        :func:`learn_consistent_cpnet` (options ``max_parents``, ``tolerance``).
+    train : Comparisons or PreferenceDatabase
+    attributes : sequence of str, optional
+        The attributes the caller expects; a mismatch with the data raises.
+    **options
+        Passed to the learner.
+
+    Returns
+    -------
+    CPNet
+    """
+    if name not in LEARNERS:
+        raise LearningError(f"unknown learner {name!r}; choose from {sorted(LEARNERS)}")
+    train = comparisons_from_database(train)
+    if attributes is not None and tuple(attributes) != train.attributes:
+        raise LearningError(f"learner {name!r} was told attributes {list(attributes)} but the data "
+                            f"is over {list(train.attributes)}")
+    return LEARNERS[name](train, **options)
+
+
+# ---------------------------------------------------------------------- errata
+ERRATA = (
+    Erratum(
+        key="validation-consistency-learner-nonswap",
+        where="beyond the paper (second learner); Dimopoulos et al. 2009",
+        kind="interpretation",
+        paper="Dimopoulos et al. learn acyclic CP-nets from comparisons under an entailment assumption",
+        ours=("swap comparisons are used exactly (consistency = entailment); a non-swap comparison "
+              "o > o' constrains only the first of its differing variables placed in the layering, "
+              "which must prefer o's value in o's parent context"),
+        why=("this is a necessary condition of entailment for any acyclic net (the differing "
+             "variable has no differing ancestor), and the one the greedy layering can check; "
+             "the learned net then reproduces every comparison under the ordering query"),
+    ),
+    Erratum(
+        key="validation-consistency-learner-defaults",
+        where="beyond the paper (second learner)",
+        kind="interpretation",
+        paper="a consistent net must orient every example; contexts never seen are unconstrained",
+        ours=("a CPT row with no example copies the variable's majority preference over all its "
+              "examples, 1 > 0 on a tie; with tolerance > 0 each context takes its majority value"),
+        why="keeps the learned CPT complete so the optimum and every comparison are defined",
+    ),
+    Erratum(
+        key="validation-alg2-thresholds",
+        where="Sec. 3, Alg. 2 (alpha1, alpha2)",
+        kind="interpretation",
+        paper="thresholds alpha1, alpha2 in [0, 1]; no values printed",
+        ours=("experiments on planted nets run Alg. 2 with alpha1 = 0.1, alpha2 = 0.6 and the "
+              "learning module's paper-faithful options unless told otherwise (ALG2_DEFAULTS)"),
+        why=("a mid-range pair: alpha2 = 0.6 admits factors clearly above chance; the notebook "
+             "shows how the verdict moves with other values and the pairwise-vote CPT rule"),
+    ),
+)

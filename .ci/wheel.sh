@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# `pip install .` as a user would: build the wheel once (no dependencies), install it into a fresh
+# virtualenv with its declared runtime dependencies (held to environment.txt's pins), and import
+# cpnet_lab from outside the checkout, checking its version and that every stage imports.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+read -r _ python < <(make -s which-python)
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+start=$SECONDS
+"$python" -m venv "$work/env"
+pip=("$work/env/bin/python" -m pip --quiet --disable-pip-version-check)
+"${pip[@]}" install "pip==$(sed -n 's/^PIP_VERSION := //p' Makefile)"
+"${pip[@]}" wheel --no-deps --wheel-dir "$work/dist" .
+wheel=("$work"/dist/cpnet_lab-*.whl)
+echo "built ${wheel[0]##*/}"
+"${pip[@]}" install --constraint environment.txt "${wheel[0]}"
+expected="$("$python" -c 'import tomllib; print(tomllib.load(open("pyproject.toml", "rb"))["project"]["version"])')"
+(cd "$work" && env -u PYTHONPATH MPLBACKEND=Agg "$work/env/bin/python" - "$expected" <<'PY'
+import importlib, importlib.metadata, pathlib, sys
+import cpnet_lab
+expected = sys.argv[1]
+assert "site-packages" in cpnet_lab.__file__, f"imported from {cpnet_lab.__file__}, not the wheel"
+assert cpnet_lab.__version__ == expected == importlib.metadata.version("cpnet_lab"), \
+    (cpnet_lab.__version__, expected, importlib.metadata.version("cpnet_lab"))
+for stage in cpnet_lab.STAGES:
+    importlib.import_module(f"cpnet_lab.{stage}")
+files = [str(f) for f in importlib.metadata.files("cpnet_lab")]
+assert any(f.endswith("LICENSE") for f in files), "the wheel carries no LICENSE"
+print(f"cpnet_lab {cpnet_lab.__version__} from the wheel: stages {', '.join(cpnet_lab.STAGES)} import")
+PY
+)
+echo "wheel check passed in $((SECONDS - start)) s"

@@ -1,0 +1,226 @@
+"""Stability on the paper's ten trajectories: leave-one-out accuracy and bootstrap edges.
+
+:func:`paper_data` loads the reconstructed scored trajectories of Sec. 4;
+:func:`leave_one_out` scores each learner on the pairs of a held-out trajectory;
+:func:`bootstrap_edge_frequencies` counts how often each edge is learned over bootstrap
+resamples, and :func:`plot_edge_stability` draws those frequencies (notebook 08's
+``fig_edge_stability``).
+
+Examples
+--------
+>>> import numpy as np
+>>> from cpnet_lab.validation import leave_one_out, bootstrap_edge_frequencies
+>>> outcomes = np.array([[1, 1, 0], [1, 0, 0], [0, 1, 1], [0, 0, 1]])
+>>> scores = [4.0, 3.0, 2.0, 1.0]
+>>> loo = leave_one_out(outcomes, scores, ("A", "B", "C"), learners=("consistency",))
+>>> list(loo["left_out"]), bool(loo["accuracy"].between(0, 1).all())
+(['T1', 'T2', 'T3', 'T4'], True)
+>>> freq = bootstrap_edge_frequencies(outcomes, scores, ("A", "B", "C"), learner="consistency",
+...                                   n_resamples=5, seed=0)
+>>> freq.shape, freq.attrs["n_used"] <= 5
+((3, 3), True)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from cpnet_lab.errors import InputError, LearningError
+from cpnet_lab.learning import as_outcome
+from cpnet_lab.reproduction import dataset
+from cpnet_lab.rng import make_rng
+from cpnet_lab.validation.learners import LEARNERS, learn
+from cpnet_lab.validation.metrics import pairwise_accuracy
+from cpnet_lab.validation.tables import Comparisons, _as_table, _binary_matrix, _integer
+
+__all__ = ["paper_data", "leave_one_out", "bootstrap_edge_frequencies", "plot_edge_stability"]
+
+
+def _ranked_comparisons(outcomes: np.ndarray, scores: np.ndarray, attributes, keep) -> Comparisons | None:
+    """All pairs with different scores among rows ``keep`` (higher score better)."""
+    better, worse = [], []
+    for a in keep:
+        for b in keep:
+            if scores[a] > scores[b] and not np.array_equal(outcomes[a], outcomes[b]):
+                better.append(outcomes[a])
+                worse.append(outcomes[b])
+    if not better:
+        return None
+    return Comparisons(np.array(better), np.array(worse), attributes)
+
+
+def _scored(outcomes, scores, attributes):
+    outcomes = np.asarray(outcomes)
+    attributes = tuple(attributes)
+    if outcomes.ndim != 2 or outcomes.shape[1] != len(attributes):
+        raise InputError(f"outcomes must have shape (k, {len(attributes)}) for attributes "
+                         f"{list(attributes)}, got {outcomes.shape}")
+    scores = np.asarray(scores, dtype=float)
+    if scores.shape != (outcomes.shape[0],) or not np.isfinite(scores).all():
+        raise InputError(f"scores must be {outcomes.shape[0]} finite numbers, got {scores!r}")
+    if np.unique(outcomes, axis=0).shape[0] != outcomes.shape[0]:
+        raise InputError("outcomes must be distinct trajectories")
+    return _binary_matrix(outcomes, len(attributes), "outcomes"), scores, attributes
+
+
+def paper_data() -> dict:
+    """The reconstructed ten trajectories of Sec. 4 and Alg. 2's recommended thresholds.
+
+    Returns
+    -------
+    dict
+        ``outcomes`` (int8 array, shape (10, 9), best first), ``scores``
+        (shape (10,)), ``names``, ``attributes`` (``P1..P9``) and
+        ``alg2_options`` (``alpha1``, ``alpha2`` of :mod:`cpnet_lab.reproduction.dataset`).
+
+    Raises
+    ------
+    InputError
+        If :mod:`cpnet_lab.reproduction.dataset` does not define the data set yet.
+    """
+    if not dataset.OUTCOMES or not dataset.SCORES or dataset.ALPHA1 is None or dataset.ALPHA2 is None:
+        raise InputError("cpnet_lab.reproduction.dataset defines no reconstructed data set yet "
+                         "(OUTCOMES, SCORES, ALPHA1, ALPHA2 are empty)")
+    attributes = tuple(f"P{i}" for i in range(1, 10))
+    outcomes = np.array([as_outcome(o, len(attributes)) for o in dataset.OUTCOMES], dtype=np.int8)
+    return {"outcomes": outcomes, "scores": np.asarray(dataset.SCORES, dtype=float),
+            "names": list(dataset.NAMES), "attributes": attributes,
+            "alg2_options": {"alpha1": float(dataset.ALPHA1), "alpha2": float(dataset.ALPHA2)}}
+
+
+def leave_one_out(outcomes, scores, attributes, learners=("alg2", "consistency"),
+                  learner_options: dict | None = None, names=None):
+    """Leave-one-trajectory-out accuracy of each learner on a scored set.
+
+    For each trajectory ``t``: learn from every pair among the others, then
+    score the learned net on the pairs that involve ``t``.
+
+    Parameters
+    ----------
+    outcomes : array_like of 0/1, shape (k, n)
+        Distinct encoded trajectories (the paper's ten).
+    scores : array_like, shape (k,)
+        Comfort scores, higher is better; equal scores give no pair.
+    attributes : sequence of str
+        The ``n`` attribute names.
+    learners, learner_options
+        As for :func:`learning_curve`.
+    names : sequence of str, optional
+        Trajectory labels, default ``T1..Tk``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (learner, left-out trajectory): ``learner``, ``left_out``,
+        ``n_train``, ``n_test``, ``accuracy``.
+    """
+    import pandas as pd
+
+    outcomes, scores, attributes = _scored(outcomes, scores, attributes)
+    k = outcomes.shape[0]
+    names = list(names) if names is not None else [f"T{i + 1}" for i in range(k)]
+    learner_options = dict(learner_options or {})
+    rows = []
+    for left in range(k):
+        others = [i for i in range(k) if i != left]
+        train = _ranked_comparisons(outcomes, scores, attributes, others)
+        better = [outcomes[i] if scores[i] > scores[left] else outcomes[left]
+                  for i in others if scores[i] != scores[left]]
+        worse = [outcomes[left] if scores[i] > scores[left] else outcomes[i]
+                 for i in others if scores[i] != scores[left]]
+        if train is None or not better:
+            continue
+        test = Comparisons(np.array(better), np.array(worse), attributes)
+        for name in learners:
+            learned = learn(name, train, **learner_options.get(name, {}))
+            rows.append({"learner": name, "left_out": names[left], "n_train": len(train),
+                         "n_test": len(test), "accuracy": pairwise_accuracy(learned, test)})
+    return pd.DataFrame(rows, columns=["learner", "left_out", "n_train", "n_test", "accuracy"])
+
+
+def bootstrap_edge_frequencies(outcomes, scores, attributes, learner: str = "alg2",
+                               n_resamples: int = 200, seed=None, learner_options: dict | None = None):
+    """How often each edge is learned over bootstrap resamples of the trajectories.
+
+    Each resample draws ``k`` trajectories with replacement; repeated draws
+    of one trajectory add no pair (equal scores), so a resample holds the
+    pairs among its distinct trajectories.
+
+    Parameters
+    ----------
+    outcomes, scores, attributes
+        As for :func:`leave_one_out`.
+    learner : str
+        Name in :data:`LEARNERS`.
+    n_resamples : int
+        Number of bootstrap resamples ``>= 1``.
+    seed : int, numpy.random.Generator or None
+    learner_options : dict, optional
+        Options of that learner.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Shape (n, n): entry ``[parent, child]`` is the fraction of usable
+        resamples whose learned net has the edge ``parent -> child``;
+        ``frame.attrs["n_used"]`` counts the usable resamples.
+    """
+    import pandas as pd
+
+    outcomes, scores, attributes = _scored(outcomes, scores, attributes)
+    n_resamples = _integer(n_resamples, "n_resamples", 1)
+    if learner not in LEARNERS:
+        raise LearningError(f"unknown learner {learner!r}; choose from {sorted(LEARNERS)}")
+    rng = make_rng(seed)
+    k, n = outcomes.shape
+    counts = np.zeros((n, n))
+    used = 0
+    for _ in range(n_resamples):
+        keep = sorted(set(int(i) for i in rng.integers(0, k, size=k)))
+        train = _ranked_comparisons(outcomes, scores, attributes, keep)
+        if train is None:
+            continue
+        learned = _as_table(learn(learner, train, **dict(learner_options or {})), variables=attributes)
+        for parent, child in learned.edges():
+            counts[parent, child] += 1
+        used += 1
+    frame = pd.DataFrame(counts / max(used, 1), index=list(attributes), columns=list(attributes))
+    frame.index.name = "parent"
+    frame.columns.name = "child"
+    frame.attrs["n_used"] = used
+    return frame
+
+
+def plot_edge_stability(frequencies: dict):
+    """Heat maps of bootstrap edge frequencies, one panel per learner.
+
+    Parameters
+    ----------
+    frequencies : dict of str -> pandas.DataFrame
+        Outputs of :func:`bootstrap_edge_frequencies` by learner name.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    if not frequencies:
+        raise InputError("plot_edge_stability needs at least one frequency table")
+    fig, axes = plt.subplots(1, len(frequencies), figsize=(4.4 * len(frequencies) + 0.8, 4.0),
+                             squeeze=False, constrained_layout=True)
+    image = None
+    for ax, (name, table) in zip(axes[0], frequencies.items()):
+        image = ax.imshow(table.to_numpy(), vmin=0.0, vmax=1.0, cmap="viridis")
+        ax.set_xticks(range(table.shape[1]), list(table.columns), fontsize=8)
+        ax.set_yticks(range(table.shape[0]), list(table.index), fontsize=8)
+        ax.set_xlabel("child")
+        ax.set_ylabel("parent")
+        ax.set_title(f"{name} ({table.attrs.get('n_used', '?')} resamples)", fontsize=9)
+        for (i, j), value in np.ndenumerate(table.to_numpy()):
+            if value >= 0.05:
+                ax.text(j, i, f"{value:.2f}", ha="center", va="center", fontsize=6,
+                        color="black" if value > 0.6 else "white")
+    fig.colorbar(image, ax=axes[0].tolist(), shrink=0.8, label="edge frequency")
+    return fig
+
