@@ -4,7 +4,7 @@ Runs :func:`cpnet_lab.validation.learning_curve` on 9-variable planted nets
 (in-degree <= 2, the paper's size), the paper's ranking design, 20 training
 sizes from 10 to 500 comparisons, once per learner, and reports the wall time
 of each whole curve (sampling, learning and all metrics) plus the median
-learning time of one call.  Goal (issue 7): each curve <= 60 s on the 2-core
+learning time of one call.  Goal: each curve <= 60 s on the 2-core
 machine.
 """
 
@@ -38,7 +38,7 @@ def main() -> None:
     notes = (f"{len(SIZES)} sizes ({SIZES[0]}..{SIZES[-1]} comparisons) x 20 planted nets (n = 9, "
              f"in-degree <= 2), 300 held-out comparisons per net. Goal: each curve <= {GOAL_SECONDS:.0f} s: "
              + ("met." if all(verdicts) else "MISSED for at least one curve."))
-    append_results("Learning curve, 20 sizes x 20 planted nets (issue 7)",
+    append_results("Learning curve, 20 sizes x 20 planted nets",
                    ["learner", "design", "sizes", "nets", "curve wall s", "median learn s",
                     "accuracy @500", "SHD @500"], rows, notes)
 

@@ -256,9 +256,10 @@ ERRATA = (
         where="Sec. 3, Alg. 2 (alpha1, alpha2)",
         kind="interpretation",
         paper="thresholds alpha1, alpha2 in [0, 1]; no values printed",
-        ours=("experiments on planted nets run Alg. 2 with alpha1 = 0.1, alpha2 = 0.6 and the "
-              "learning module's paper-faithful options unless told otherwise (ALG2_DEFAULTS)"),
-        why=("a mid-range pair: alpha2 = 0.6 admits factors clearly above chance; the notebook "
+        ours=(f"experiments on planted nets run Alg. 2 with alpha1 = {ALG2_DEFAULTS['alpha1']:g}, "
+              f"alpha2 = {ALG2_DEFAULTS['alpha2']:g} and the learning module's paper-faithful options "
+              "unless told otherwise (ALG2_DEFAULTS)"),
+        why=(f"a mid-range pair: alpha2 = {ALG2_DEFAULTS['alpha2']:g} admits factors clearly above chance; the notebook "
              "shows how the verdict moves with other values and the pairwise-vote CPT rule"),
     ),
 )
