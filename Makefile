@@ -12,34 +12,35 @@
 # to that version when named explicitly (PYTHON=python3.12).
 
 SUPPORTED_PYTHONS := 3.13 3.12 3.11
+SUPPORTED_TEXT := 3.11, 3.12 and 3.13
 
 # $(call resolve_python,NAME): absolute path of a working interpreter called NAME, or nothing.
 resolve_python = $(shell p='$(1)'; \
     if "$$p" -c '' >/dev/null 2>&1; then "$$p" -c 'import sys; print(sys.executable)'; \
     elif [ "$(2)" = follow-pyenv ] && command -v pyenv >/dev/null 2>&1; then \
-        for v in $$(pyenv whence "$$p" 2>/dev/null); do x="$$(pyenv root)/versions/$$v/bin/$$p"; \
+        b="$${p##*/}"; for v in $$(pyenv whence "$$b" 2>/dev/null); do x="$$(pyenv root)/versions/$$v/bin/$$b"; \
             if "$$x" -c '' >/dev/null 2>&1; then echo "$$x"; break; fi; done; fi)
 
 ifdef PYTHON
 PYTHON_EXE := $(call resolve_python,$(PYTHON),follow-pyenv)
 ifeq ($(PYTHON_EXE),)
-$(error PYTHON=$(PYTHON) does not run here; supported: Python $(SUPPORTED_PYTHONS))
+$(error PYTHON=$(PYTHON) does not run here; cpnet_lab supports Python $(SUPPORTED_TEXT))
 endif
 else
 PYTHON_EXE := $(firstword $(foreach v,$(SUPPORTED_PYTHONS),$(call resolve_python,python$(v))))
 ifeq ($(PYTHON_EXE),)
-$(error No supported Python on PATH: install one of Python $(SUPPORTED_PYTHONS) or set PYTHON=/path/to/python3.x)
+$(error No supported Python on PATH: cpnet_lab supports Python $(SUPPORTED_TEXT); install one or set PYTHON=/path/to/python3.x)
 endif
 PYTHON := $(PYTHON_EXE)
 endif
 PYVER := $(shell "$(PYTHON_EXE)" -c 'import sys; print("%d.%d" % sys.version_info[:2])')
 ifeq ($(filter $(PYVER),$(SUPPORTED_PYTHONS)),)
-$(error $(PYTHON) is Python $(PYVER); cpnet_lab supports Python $(SUPPORTED_PYTHONS) (environment.txt is resolved for those). Set PYTHON=python3.13, python3.12 or python3.11)
+$(error $(PYTHON) is Python $(PYVER); cpnet_lab supports Python $(SUPPORTED_TEXT) (environment.txt is resolved for those). Set PYTHON=python3.13, python3.12 or python3.11)
 endif
 
 VENV   ?= .venv
 BIN    := $(VENV)/bin
-STAMP  := $(VENV)/.cpnet_lab-installed
+STAMP  := $(VENV)/.cpnet_lab-installed-$(PYVER)
 PIP_VERSION := 24.3.1
 NOTEBOOKS := $(sort $(wildcard notebooks/[0-9][0-9]_*.ipynb))
 export MPLBACKEND := Agg
@@ -55,7 +56,7 @@ which-python:
 supported-pythons:
 	@echo "$(SUPPORTED_PYTHONS)"
 
-# A venv of another Python version is rebuilt (--clear); the stamp records the version it was made for.
+# The stamp names the Python version, so asking for another version rebuilds the venv (--clear).
 $(STAMP): environment.txt pyproject.toml
 	@echo "Python $(PYVER) ($(PYTHON_EXE)) -> $(VENV)"
 	@if [ -x $(BIN)/python ] && [ "$$($(BIN)/python -c 'import sys; print("%d.%d" % sys.version_info[:2])' 2>/dev/null)" != "$(PYVER)" ]; then \
@@ -65,12 +66,13 @@ $(STAMP): environment.txt pyproject.toml
 	$(BIN)/python -m pip install --quiet --upgrade "pip==$(PIP_VERSION)"
 	$(BIN)/python -m pip install --quiet -r environment.txt
 	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
-	@echo "$(PYVER)" > $(STAMP)
+	@touch $(STAMP)
 
 # Re-resolve the pins: for each supported Python, a clean temporary venv gets pyproject.toml's
-# dependencies and all its extras (newest versions), and pip freeze is merged into environment.txt
-# (a pin that differs between versions carries a python_version marker).  Needs every supported
-# Python; name them with LOCK_PYTHONS="python3.11 /opt/py312/bin/python3.12 ..." if not on PATH.
+# dependencies and all its extras (the oldest Python the newest versions, the others the same pins
+# where they install), and pip freeze is merged into environment.txt (a pin that differs between
+# versions carries a python_version marker).  Needs every supported Python; name them with
+# LOCK_PYTHONS="python3.11 /opt/py312/bin/python3.12 ..." if they are not on PATH.  About 5 min.
 LOCK_PYTHONS ?= $(foreach v,$(SUPPORTED_PYTHONS),python$(v))
 lock:
 	"$(PYTHON_EXE)" .ci/lock.py --pip "$(PIP_VERSION)" --out environment.txt \
