@@ -3,16 +3,6 @@
 :func:`learning_curve` runs the experiment and returns one row per (learner, planted
 net, size); :func:`plot_learning_curves` draws the medians with inter-quartile bands
 (notebook 08's ``fig_learning_curves``).
-
-Examples
---------
->>> from cpnet_lab.validation import learning_curve
->>> frame = learning_curve([10, 40], n_nets=2, n_variables=5, design="swap",
-...                        learners=("consistency",), n_test=20, seed=0)
->>> frame.shape[0], sorted(set(frame["n_comparisons"]))
-(4, [10, 40])
->>> bool(frame["cpt_agreement"].between(0, 1).all())
-True
 """
 
 from __future__ import annotations
@@ -67,6 +57,16 @@ def learning_curve(sizes, n_nets: int = 20, n_variables: int = 9, max_parents: i
         set: below 1 for rankings, whose incomparable pairs the linear
         extension orders one way and the ordering query maybe the other) and
         ``seconds`` (learning time).
+
+    Examples
+    --------
+    >>> from cpnet_lab.validation import learning_curve
+    >>> frame = learning_curve([10, 40], n_nets=2, n_variables=5, design="swap",
+    ...                        learners=("consistency",), n_test=20, seed=0)
+    >>> frame.shape[0], sorted(set(frame["n_comparisons"]))
+    (4, [10, 40])
+    >>> bool(frame["cpt_agreement"].between(0, 1).all())
+    True
     """
     import pandas as pd
 

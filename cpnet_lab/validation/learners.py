@@ -19,17 +19,6 @@ whenever a net of in-degree ``<= max_parents`` does; on general comparisons the
 learned net's ordering query (:meth:`TableNet.orient`) reproduces every comparison
 whenever one exists.  The parent sets are smallest per layer, not globally smallest
 (that problem is NP-hard); ``tolerance`` admits a fraction of violated examples.
-
-Examples
---------
->>> from cpnet_lab.validation import planted_cpnet, sample_swaps, learn, structural_hamming_distance
->>> truth = planted_cpnet(n_variables=5, max_parents=1, seed=4)
->>> train = sample_swaps(truth, 80, seed=5)                  # all 5 * 2**4 swaps
->>> learned = learn("consistency", train, max_parents=1)
->>> learned.diagnostics["consistent"], structural_hamming_distance(truth, learned)
-(True, 0)
->>> sorted(learn("alg2", train).domains) == list(truth.variables)
-True
 """
 
 from __future__ import annotations
@@ -218,6 +207,17 @@ def learn(name: str, train, attributes=None, **options):
     Returns
     -------
     CPNet
+
+    Examples
+    --------
+    >>> from cpnet_lab.validation import planted_cpnet, sample_swaps, learn, structural_hamming_distance
+    >>> truth = planted_cpnet(n_variables=5, max_parents=1, seed=4)
+    >>> train = sample_swaps(truth, 80, seed=5)                  # all 5 * 2**4 swaps
+    >>> learned = learn("consistency", train, max_parents=1)
+    >>> learned.diagnostics["consistent"], structural_hamming_distance(truth, learned)
+    (True, 0)
+    >>> sorted(learn("alg2", train).domains) == list(truth.variables)
+    True
     """
     if name not in LEARNERS:
         raise LearningError(f"unknown learner {name!r}; choose from {sorted(LEARNERS)}")

@@ -5,15 +5,6 @@ preferences: :func:`cpt_agreement`, :func:`pairwise_accuracy` (held-out comparis
 :func:`optimum_hamming`; all gathered by :func:`evaluate`.  Every metric accepts a
 :class:`~cpnet_lab.validation.tables.TableNet`, a :class:`cpnet_lab.cpnet.network.CPNet`
 or its dictionary, and stays defined on empty graphs and incomplete CPTs.
-
-Examples
---------
->>> from cpnet_lab.validation import TableNet, evaluate
->>> truth = TableNet(("A", "B"), ((), (0,)), ((1,), (0, 1)))    # A -> B, B copies A
->>> guess = TableNet(("A", "B"), ((), ()), ((1,), (1,)))        # no edge, B prefers 1
->>> metrics = evaluate(truth, guess)
->>> metrics["shd"], metrics["recall"], metrics["cpt_agreement"], metrics["optimum_hamming"]
-(1, 0.0, 0.75, 0)
 """
 
 from __future__ import annotations
@@ -184,6 +175,15 @@ def evaluate(true, learned, test: Comparisons | None = None) -> dict:
     dict
         ``shd``, ``precision``, ``recall``, ``cpt_agreement``,
         ``optimum_hamming``, ``n_edges`` and, with ``test``, ``accuracy``.
+
+    Examples
+    --------
+    >>> from cpnet_lab.validation import TableNet, evaluate
+    >>> truth = TableNet(("A", "B"), ((), (0,)), ((1,), (0, 1)))    # A -> B, B copies A
+    >>> guess = TableNet(("A", "B"), ((), ()), ((1,), (1,)))        # no edge, B prefers 1
+    >>> metrics = evaluate(truth, guess)
+    >>> metrics["shd"], metrics["recall"], metrics["cpt_agreement"], metrics["optimum_hamming"]
+    (1, 0.0, 0.75, 0)
     """
     truth = _as_table(true)
     guess = _as_table(learned)

@@ -11,19 +11,6 @@ A planted net is a ground truth the learners can be scored against:
 * :func:`flip_comparisons` adds noise.
 
 Every random function takes ``seed`` (see :mod:`cpnet_lab.rng`).
-
-Examples
---------
->>> from cpnet_lab.validation import planted_cpnet, sample_comparisons, flip_comparisons
->>> net = planted_cpnet(n_variables=5, max_parents=2, seed=1)
->>> len(net.variables), max(len(pa) for pa in net.parents) <= 2
-(5, True)
->>> ranked = sample_comparisons(net, "ranking", 45, seed=2)   # 10 outcomes, all pairs
->>> len(ranked), len(sample_comparisons(net, "swap", 30, seed=2))
-(45, 30)
->>> noisy = flip_comparisons(ranked, 0.2, seed=3)             # exactly 9 of 45 reversed
->>> int((noisy.better != ranked.better).any(axis=1).sum())
-9
 """
 
 from __future__ import annotations
@@ -91,6 +78,12 @@ def planted_cpnet(n_variables: int = 9, max_parents: int = 2, seed=None, names=N
     ------
     InputError
         If ``n_variables < 1``, ``max_parents < 0`` or ``max_parents >= n_variables``.
+
+    Examples
+    --------
+    >>> net = planted_cpnet(n_variables=4, max_parents=1, seed=0)
+    >>> net.variables, all(len(pa) <= 1 for pa in net.parents)
+    (('X1', 'X2', 'X3', 'X4'), True)
     """
     n = _integer(n_variables, "n_variables", 1)
     k = _integer(max_parents, "max_parents", 0)
@@ -239,6 +232,19 @@ def sample_comparisons(net, design: str, n_comparisons: int, seed=None, weights=
     Returns
     -------
     Comparisons
+
+    Examples
+    --------
+    >>> from cpnet_lab.validation import planted_cpnet, sample_comparisons, flip_comparisons
+    >>> net = planted_cpnet(n_variables=5, max_parents=2, seed=1)
+    >>> len(net.variables), max(len(pa) for pa in net.parents) <= 2
+    (5, True)
+    >>> ranked = sample_comparisons(net, "ranking", 45, seed=2)   # 10 outcomes, all pairs
+    >>> len(ranked), len(sample_comparisons(net, "swap", 30, seed=2))
+    (45, 30)
+    >>> noisy = flip_comparisons(ranked, 0.2, seed=3)             # exactly 9 of 45 reversed
+    >>> int((noisy.better != ranked.better).any(axis=1).sum())
+    9
     """
     if design not in DESIGNS:
         raise InputError(f"design must be one of {DESIGNS}, got {design!r}")

@@ -5,20 +5,6 @@
 :func:`bootstrap_edge_frequencies` counts how often each edge is learned over bootstrap
 resamples, and :func:`plot_edge_stability` draws those frequencies (notebook 08's
 ``fig_edge_stability``).
-
-Examples
---------
->>> import numpy as np
->>> from cpnet_lab.validation import leave_one_out, bootstrap_edge_frequencies
->>> outcomes = np.array([[1, 1, 0], [1, 0, 0], [0, 1, 1], [0, 0, 1]])
->>> scores = [4.0, 3.0, 2.0, 1.0]
->>> loo = leave_one_out(outcomes, scores, ("A", "B", "C"), learners=("consistency",))
->>> list(loo["left_out"]), bool(loo["accuracy"].between(0, 1).all())
-(['T1', 'T2', 'T3', 'T4'], True)
->>> freq = bootstrap_edge_frequencies(outcomes, scores, ("A", "B", "C"), learner="consistency",
-...                                   n_resamples=5, seed=0)
->>> freq.shape, freq.attrs["n_used"] <= 5
-((3, 3), True)
 """
 
 from __future__ import annotations
@@ -113,6 +99,20 @@ def leave_one_out(outcomes, scores, attributes, learners=("alg2", "consistency")
     pandas.DataFrame
         One row per (learner, left-out trajectory): ``learner``, ``left_out``,
         ``n_train``, ``n_test``, ``accuracy``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from cpnet_lab.validation import leave_one_out, bootstrap_edge_frequencies
+    >>> outcomes = np.array([[1, 1, 0], [1, 0, 0], [0, 1, 1], [0, 0, 1]])
+    >>> scores = [4.0, 3.0, 2.0, 1.0]
+    >>> loo = leave_one_out(outcomes, scores, ("A", "B", "C"), learners=("consistency",))
+    >>> list(loo["left_out"]), bool(loo["accuracy"].between(0, 1).all())
+    (['T1', 'T2', 'T3', 'T4'], True)
+    >>> freq = bootstrap_edge_frequencies(outcomes, scores, ("A", "B", "C"), learner="consistency",
+    ...                                   n_resamples=5, seed=0)
+    >>> freq.shape, freq.attrs["n_used"] <= 5
+    ((3, 3), True)
     """
     import pandas as pd
 

@@ -6,18 +6,6 @@ per millisecond; it converts to and from the :class:`cpnet_lab.cpnet.network.CPN
 dictionary format, so every metric of :mod:`cpnet_lab.validation.metrics` accepts the
 output of any learner.  :class:`Comparisons` holds ``m`` comparisons
 ``better[r] > worse[r]`` of binary outcomes.
-
-Examples
---------
->>> from cpnet_lab.validation import TableNet, Comparisons
->>> net = TableNet(("A", "B"), ((), (0,)), ((1,), (0, 1)))   # A: prefer 1; B copies A
->>> sorted(net.named_edges())
-[('A', 'B')]
->>> net.optimum()[0].tolist()
-[1, 1]
->>> pairs = Comparisons([[1, 1]], [[0, 1]], ("A", "B"))
->>> net.orient(pairs.better, pairs.worse).tolist()
-[1]
 """
 
 from __future__ import annotations
@@ -174,6 +162,18 @@ class TableNet:
         ``tables[i][c]`` is the preferred value (0 or 1) of variable ``i`` in
         the parent context with code ``c = sum_j o[parents[i][j]] << j``, or
         ``-1`` where the CPT says nothing (incomplete nets).
+
+    Examples
+    --------
+    >>> from cpnet_lab.validation import TableNet, Comparisons
+    >>> net = TableNet(("A", "B"), ((), (0,)), ((1,), (0, 1)))   # A: prefer 1; B copies A
+    >>> sorted(net.named_edges())
+    [('A', 'B')]
+    >>> net.optimum()[0].tolist()
+    [1, 1]
+    >>> pairs = Comparisons([[1, 1]], [[0, 1]], ("A", "B"))
+    >>> net.orient(pairs.better, pairs.worse).tolist()
+    [1]
     """
 
     variables: tuple
