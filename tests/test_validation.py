@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import itertools
-
 import numpy as np
 import pytest
 
@@ -74,7 +72,7 @@ def test_tablenet_dict_round_trip_and_partial_conditions():
     assert partial.tables[1].tolist() == [-1, 1] and not partial.is_complete()
     with pytest.raises(CPNetError):
         v.TableNet.from_spec({**spec, "domains": {"A": [0, 1, 2], "B": [0, 1]}})
-    with pytest.raises(CyclicCPNetError):
+    with pytest.raises(CyclicCPNetError, match=r"cycle through \['[AB]', '[AB]'\]"):
         v.TableNet(("A", "B"), ((1,), (0,)), (np.array([0, 1]), np.array([0, 1]))).order()
 
 
@@ -316,8 +314,6 @@ def test_leave_one_out_and_bootstrap_on_a_small_scored_set():
 
 
 def test_plots_return_figures():
-    import matplotlib
-
     import matplotlib.pyplot as plt
 
     frame = v.learning_curve([10, 40], n_nets=2, n_variables=5, design="swap", learners=("consistency",),
@@ -345,3 +341,21 @@ def test_errata_are_collected_with_unique_keys():
 def test_learning_curve_bad_size_names_its_index():
     with pytest.raises(InputError, match=r"sizes\[1\] must be >= 1, got -1"):
         v.learning_curve([10, -1], n_nets=1)
+
+
+def _smallest_first_kahn(net):
+    """Literal oracle of the canonical order: repeatedly take the smallest variable whose parents are placed."""
+    placed = []
+    while len(placed) < net.n:
+        ready = [i for i in range(net.n) if i not in placed and set(net.parents[i]) <= set(placed)]
+        placed.append(min(ready))
+    return tuple(placed)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_canonical_order_is_the_smallest_first_topological_order(seed):
+    net = v.planted_cpnet(9, 3, seed=seed)
+    order = net.order()
+    assert order == _smallest_first_kahn(net)
+    position = {var: i for i, var in enumerate(order)}
+    assert all(position[p] < position[c] for p, c in net.edges())

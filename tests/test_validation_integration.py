@@ -6,7 +6,6 @@ explicit reason if its module is absent.
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 from cpnet_lab import validation as v

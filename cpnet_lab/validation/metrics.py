@@ -13,7 +13,7 @@ import numpy as np
 
 from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import InputError
-from cpnet_lab.validation.tables import Comparisons, _as_table, _bits, comparisons_from_database
+from cpnet_lab.validation.tables import Comparisons, TableNet, _as_table, _bits, comparisons_from_database
 
 __all__ = ["structural_hamming_distance", "edge_precision_recall", "cpt_agreement",
            "pairwise_accuracy", "optimum_hamming", "evaluate"]

@@ -226,7 +226,7 @@ class TableNet:
         return {(self.variables[p], self.variables[c]) for p, c in self.edges()}
 
     def order(self) -> tuple[int, ...]:
-        """Canonical topological order (Kahn's algorithm, smallest index first).
+        """Canonical topological order: among the ready variables, the smallest index first.
 
         Returns
         -------
@@ -237,24 +237,14 @@ class TableNet:
         CyclicCPNetError
             If the dependency graph has a cycle.
         """
-        indegree = [len(pa) for pa in self.parents]
-        children = [[] for _ in range(self.n)]
-        for p, c in sorted(self.edges()):
-            children[p].append(c)
-        ready = sorted(i for i in range(self.n) if indegree[i] == 0)
-        order = []
-        while ready:
-            node = ready.pop(0)
-            order.append(node)
-            for c in children[node]:
-                indegree[c] -= 1
-                if indegree[c] == 0:
-                    ready.append(c)
-            ready.sort()
-        if len(order) != self.n:
-            stuck = [self.variables[i] for i in range(self.n) if i not in order]
-            raise CyclicCPNetError(f"the CP-net over {self.variables} has a cycle through {stuck}")
-        return tuple(order)
+        graph = nx.DiGraph()
+        graph.add_nodes_from(range(self.n))
+        graph.add_edges_from(self.edges())
+        try:
+            return tuple(nx.lexicographical_topological_sort(graph))
+        except nx.NetworkXUnfeasible:
+            cycle = [self.variables[p] for p, _ in nx.find_cycle(graph)]
+            raise CyclicCPNetError(f"the CP-net over {self.variables} has a cycle through {cycle}") from None
 
     # ------------------------------------------------------------------ queries
     def preferred(self, outcomes, variable: int) -> np.ndarray:
