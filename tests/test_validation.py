@@ -359,3 +359,24 @@ def test_canonical_order_is_the_smallest_first_topological_order(seed):
     assert order == _smallest_first_kahn(net)
     position = {var: i for i, var in enumerate(order)}
     assert all(position[p] < position[c] for p, c in net.edges())
+
+
+@pytest.mark.parametrize("judgments, match", [
+    ("4321", "judgments must be"),
+    ([True, False, True, False], "must be numbers"),
+    ([1.0, float("nan"), 2.0, 3.0], "finite"),
+    (np.array([[0, 1], [2, 7]]), "index the 4 outcomes"),
+    (np.zeros((3, 3), dtype=int), r"\(m, 2\) integer array"),
+])
+def test_stability_refuses_bad_judgments(judgments, match):
+    from cpnet_lab.errors import InputError
+    outcomes = np.array([[1, 1, 0], [1, 0, 0], [0, 1, 1], [0, 0, 1]])
+    with pytest.raises(InputError, match=match):
+        v.leave_one_out(outcomes, judgments, ("A", "B", "C"), learners=("consistency",))
+
+
+def test_intransitive_judgments_are_used_as_given():
+    outcomes = np.array([[1, 1, 0], [1, 0, 0], [0, 1, 1]])
+    cycle = np.array([[0, 1], [1, 2], [2, 0]])
+    loo = v.leave_one_out(outcomes, cycle, ("A", "B", "C"), learners=("consistency",))
+    assert loo["n_test"].tolist() == [2, 2, 2] and loo["n_train"].tolist() == [1, 1, 1]

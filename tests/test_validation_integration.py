@@ -98,8 +98,14 @@ def test_paper_data_reads_the_dataset_module_and_refuses_an_empty_one(monkeypatc
     monkeypatch.setattr(dataset, "SCORES", (4, 3, 2, 1))
     monkeypatch.setattr(dataset, "ALPHA1", 0.1)
     monkeypatch.setattr(dataset, "ALPHA2", 0.5)
+    from cpnet_lab.learning import PreferenceDatabase
+    monkeypatch.setattr(dataset, "database", lambda *a, **k: PreferenceDatabase.from_scores(outcomes, (4, 3, 2, 1)))
     paper = v.paper_data()
     assert paper["outcomes"].shape == (4, 9) and paper["outcomes"][2].sum() == 9
+    assert sorted(map(tuple, paper["judgments"].tolist())) == [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)]
+    by_pairs = v.leave_one_out(paper["outcomes"], paper["judgments"], paper["attributes"], learners=("consistency",))
+    by_scores = v.leave_one_out(paper["outcomes"], paper["scores"], paper["attributes"], learners=("consistency",))
+    assert by_pairs["accuracy"].tolist() == by_scores["accuracy"].tolist()
     assert paper["alg2_options"] == {"alpha1": 0.1, "alpha2": 0.5}
     loo = v.leave_one_out(paper["outcomes"], paper["scores"], paper["attributes"], learners=("consistency",),
                           names=paper["names"])

@@ -99,7 +99,7 @@ class RobustnessStudy:
 
 def _consistency_hits(db: PreferenceDatabase, tolerance: float):
     from cpnet_lab.reproduction import FIG6_PARENTS, PAPER_OPTIMUM, TABLE2_ROWS
-    from cpnet_lab.validation.experiments import comparisons_from_database
+    from cpnet_lab.validation.tables import comparisons_from_database
     from cpnet_lab.validation.learners import learn_consistent_cpnet
 
     net = learn_consistent_cpnet(comparisons_from_database(db), max_parents=3, tolerance=tolerance,

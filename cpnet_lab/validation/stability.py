@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from cpnet_lab.errors import InputError, LearningError
-from cpnet_lab.learning import as_outcome
+from cpnet_lab.learning import as_outcome, outcome_string
 from cpnet_lab.reproduction import dataset
 from cpnet_lab.rng import make_rng
 from cpnet_lab.validation.learners import LEARNERS, learn
@@ -22,12 +22,12 @@ from cpnet_lab.validation.tables import Comparisons, _as_table, _binary_matrix, 
 __all__ = ["paper_data", "leave_one_out", "bootstrap_edge_frequencies", "plot_edge_stability"]
 
 
-def _ranked_comparisons(outcomes: np.ndarray, scores: np.ndarray, attributes, keep) -> Comparisons | None:
-    """All pairs with different scores among rows ``keep`` (higher score better)."""
+def _ranked_comparisons(outcomes: np.ndarray, beats: np.ndarray, attributes, keep) -> Comparisons | None:
+    """Every judged pair among rows ``keep``: ``beats[a, b]`` means ``a`` was preferred to ``b``."""
     better, worse = [], []
     for a in keep:
         for b in keep:
-            if scores[a] > scores[b] and not np.array_equal(outcomes[a], outcomes[b]):
+            if beats[a, b] and not np.array_equal(outcomes[a], outcomes[b]):
                 better.append(outcomes[a])
                 worse.append(outcomes[b])
     if not better:
@@ -35,18 +35,39 @@ def _ranked_comparisons(outcomes: np.ndarray, scores: np.ndarray, attributes, ke
     return Comparisons(np.array(better), np.array(worse), attributes)
 
 
-def _scored(outcomes, scores, attributes):
+def _beats(judgments, k: int) -> np.ndarray:
+    """The (k, k) "row preferred to column" matrix of scores (k,) or index pairs (m, 2)."""
+    if isinstance(judgments, (str, bytes)):
+        raise InputError(f"judgments must be {k} scores or (better, worse) index pairs, got {judgments!r}")
+    array = np.asarray(judgments)
+    if array.dtype == bool or array.dtype.kind not in "iuf":
+        raise InputError(f"judgments must be numbers: {k} scores or (better, worse) index pairs, "
+                         f"got dtype {array.dtype}")
+    if array.shape == (k,):
+        scores = array.astype(float)
+        if not np.isfinite(scores).all():
+            raise InputError(f"scores must be {k} finite numbers, got {judgments!r}")
+        return scores[:, None] > scores[None, :]
+    if array.ndim == 2 and array.shape[1] == 2 and array.dtype.kind in "iu":
+        if array.size and (array.min() < 0 or array.max() >= k):
+            raise InputError(f"judgment pairs must index the {k} outcomes (0..{k - 1}), got {array.min()}..{array.max()}")
+        beats = np.zeros((k, k), dtype=bool)
+        beats[array[:, 0], array[:, 1]] = True
+        return beats
+    raise InputError(f"judgments must be {k} scores or an (m, 2) integer array of (better, worse) "
+                     f"indices, got shape {array.shape}")
+
+
+def _judged(outcomes, judgments, attributes):
     outcomes = np.asarray(outcomes)
     attributes = tuple(attributes)
     if outcomes.ndim != 2 or outcomes.shape[1] != len(attributes):
         raise InputError(f"outcomes must have shape (k, {len(attributes)}) for attributes "
                          f"{list(attributes)}, got {outcomes.shape}")
-    scores = np.asarray(scores, dtype=float)
-    if scores.shape != (outcomes.shape[0],) or not np.isfinite(scores).all():
-        raise InputError(f"scores must be {outcomes.shape[0]} finite numbers, got {scores!r}")
+    beats = _beats(judgments, outcomes.shape[0])
     if np.unique(outcomes, axis=0).shape[0] != outcomes.shape[0]:
         raise InputError("outcomes must be distinct trajectories")
-    return _binary_matrix(outcomes, len(attributes), "outcomes"), scores, attributes
+    return _binary_matrix(outcomes, len(attributes), "outcomes"), beats, attributes
 
 
 def paper_data() -> dict:
@@ -55,8 +76,9 @@ def paper_data() -> dict:
     Returns
     -------
     dict
-        ``outcomes`` (int8 array, shape (10, 9), best first), ``scores``
-        (shape (10,)), ``names``, ``attributes`` (``P1..P9``) and
+        ``outcomes`` (int8 array, shape (10, 9)), ``judgments`` (int array,
+        shape (45, 2): the subject's (better, worse) indices into ``outcomes``),
+        ``scores`` (shape (10,), wins), ``names``, ``attributes`` (``P1..P9``) and
         ``alg2_options`` (``alpha1``, ``alpha2`` of :mod:`cpnet_lab.reproduction.dataset`).
 
     Raises
@@ -69,12 +91,14 @@ def paper_data() -> dict:
                          "(OUTCOMES, SCORES, ALPHA1, ALPHA2 are empty)")
     attributes = tuple(f"P{i}" for i in range(1, 10))
     outcomes = np.array([as_outcome(o, len(attributes)) for o in dataset.OUTCOMES], dtype=np.int8)
-    return {"outcomes": outcomes, "scores": np.asarray(dataset.SCORES, dtype=float),
+    index = {outcome_string(o): i for i, o in enumerate(outcomes)}
+    judgments = np.array([(index[b], index[w]) for b, w in dataset.database().pairs()], dtype=int)
+    return {"outcomes": outcomes, "judgments": judgments, "scores": np.asarray(dataset.SCORES, dtype=float),
             "names": list(dataset.NAMES), "attributes": attributes,
             "alg2_options": {"alpha1": float(dataset.ALPHA1), "alpha2": float(dataset.ALPHA2)}}
 
 
-def leave_one_out(outcomes, scores, attributes, learners=("alg2", "consistency"),
+def leave_one_out(outcomes, judgments, attributes, learners=("alg2", "consistency"),
                   learner_options: dict | None = None, names=None):
     """Leave-one-trajectory-out accuracy of each learner on a scored set.
 
@@ -85,8 +109,10 @@ def leave_one_out(outcomes, scores, attributes, learners=("alg2", "consistency")
     ----------
     outcomes : array_like of 0/1, shape (k, n)
         Distinct encoded trajectories (the paper's ten).
-    scores : array_like, shape (k,)
-        Comfort scores, higher is better; equal scores give no pair.
+    judgments : array_like, shape (k,) or (m, 2)
+        Scores (higher is better; equal scores give no pair) or the judged
+        pairs as (better, worse) row indices into ``outcomes`` (intransitive
+        judgments allowed).
     attributes : sequence of str
         The ``n`` attribute names.
     learners, learner_options
@@ -116,18 +142,16 @@ def leave_one_out(outcomes, scores, attributes, learners=("alg2", "consistency")
     """
     import pandas as pd
 
-    outcomes, scores, attributes = _scored(outcomes, scores, attributes)
+    outcomes, beats, attributes = _judged(outcomes, judgments, attributes)
     k = outcomes.shape[0]
     names = list(names) if names is not None else [f"T{i + 1}" for i in range(k)]
     learner_options = dict(learner_options or {})
     rows = []
     for left in range(k):
         others = [i for i in range(k) if i != left]
-        train = _ranked_comparisons(outcomes, scores, attributes, others)
-        better = [outcomes[i] if scores[i] > scores[left] else outcomes[left]
-                  for i in others if scores[i] != scores[left]]
-        worse = [outcomes[left] if scores[i] > scores[left] else outcomes[i]
-                 for i in others if scores[i] != scores[left]]
+        train = _ranked_comparisons(outcomes, beats, attributes, others)
+        better = [outcomes[i] for i in others if beats[i, left]] + [outcomes[left] for i in others if beats[left, i]]
+        worse = [outcomes[left] for i in others if beats[i, left]] + [outcomes[i] for i in others if beats[left, i]]
         if train is None or not better:
             continue
         test = Comparisons(np.array(better), np.array(worse), attributes)
@@ -138,17 +162,17 @@ def leave_one_out(outcomes, scores, attributes, learners=("alg2", "consistency")
     return pd.DataFrame(rows, columns=["learner", "left_out", "n_train", "n_test", "accuracy"])
 
 
-def bootstrap_edge_frequencies(outcomes, scores, attributes, learner: str = "alg2",
+def bootstrap_edge_frequencies(outcomes, judgments, attributes, learner: str = "alg2",
                                n_resamples: int = 200, seed=None, learner_options: dict | None = None):
     """How often each edge is learned over bootstrap resamples of the trajectories.
 
     Each resample draws ``k`` trajectories with replacement; repeated draws
-    of one trajectory add no pair (equal scores), so a resample holds the
-    pairs among its distinct trajectories.
+    of one trajectory add no pair, so a resample holds the judged pairs
+    among its distinct trajectories.
 
     Parameters
     ----------
-    outcomes, scores, attributes
+    outcomes, judgments, attributes
         As for :func:`leave_one_out`.
     learner : str
         Name in :data:`LEARNERS`.
@@ -167,7 +191,7 @@ def bootstrap_edge_frequencies(outcomes, scores, attributes, learner: str = "alg
     """
     import pandas as pd
 
-    outcomes, scores, attributes = _scored(outcomes, scores, attributes)
+    outcomes, beats, attributes = _judged(outcomes, judgments, attributes)
     n_resamples = _integer(n_resamples, "n_resamples", 1)
     if learner not in LEARNERS:
         raise LearningError(f"unknown learner {learner!r}; choose from {sorted(LEARNERS)}")
@@ -177,7 +201,7 @@ def bootstrap_edge_frequencies(outcomes, scores, attributes, learner: str = "alg
     used = 0
     for _ in range(n_resamples):
         keep = sorted(set(int(i) for i in rng.integers(0, k, size=k)))
-        train = _ranked_comparisons(outcomes, scores, attributes, keep)
+        train = _ranked_comparisons(outcomes, beats, attributes, keep)
         if train is None:
             continue
         learned = _as_table(learn(learner, train, **dict(learner_options or {})), variables=attributes)
