@@ -273,6 +273,30 @@ class _Part:
                 here[i] = p[v]
         return here @ self.paths
 
+    def lex_possible(self, state, comp):
+        """False if a consistent lexicographic order puts the start of ``comp`` above its target.
+
+        For a topological order, "compare at the first differing variable, in
+        its (shared) parent context" is a total order that every improving flip
+        climbs (Boutilier et al. 2004, Sec. 5).  A differing variable with no
+        differing ancestor comes first in some topological order, so its target
+        value must beat its start value in the current context (a missing CPT
+        row refutes too: no flip of it is possible while its ancestors agree).
+        """
+        target, anc = self.target, self.anc
+        differ = 0
+        for i in comp:
+            if state[i] != target[i]:
+                differ |= 1 << i
+        for i in comp:
+            bit = 1 << i
+            if not differ & bit or anc[i] & differ & ~bit:
+                continue
+            p = self.pos[i].get(self.row(i, state))
+            if p is None or (p[target[i]] >= p[state[i]] if self.improving else p[target[i]] <= p[state[i]]):
+                return False
+        return True
+
     def flip_bounds(self, state, comp):
         """Upper bounds on the flips of each variable of ``comp`` (dict), or None if the target is
         provably out of reach.
@@ -304,14 +328,26 @@ class _Part:
             return None
         upper = dict(zip(comp, u.tolist()))
         lower = dict(zip(comp, differs.tolist()))
+        blocked = {}
+        for c in comp:
+            if size[c] != 2 or not par[c]:
+                continue
+            p, q = pos[c].get(row(c, worse)), pos[c].get(row(c, better))
+            # a parent flips before the first flip if worse's context keeps c, after the last if better's does
+            blocked[c] = (p is None or p[worse[c]] == 0) + (q is None or q[better[c]] != 0)
+            cap = sum(upper.get(j, 0) for j in par[c]) + 1 - blocked[c]
+            if cap < upper[c]:
+                d = lower[c]
+                upper[c] = max(cap - (cap - d) % 2, 0)
+                if upper[c] < d:
+                    return None
         for c in reversed(comp):
             low = lower[c]
             if low > upper[c]:
                 return None
-            if size[c] != 2 or low == 0 or not par[c]:
+            if c not in blocked or low == 0:
                 continue
-            p = pos[c].get(row(c, worse))
-            need = low - 1 + (p is None or p[worse[c]] == 0)
+            need = low - 1 + blocked[c]
             if need <= 0:
                 continue
             total = sum(upper.get(j, 0) for j in par[c])     # parents outside comp stay put
@@ -369,6 +405,10 @@ class _Part:
             return self.solved[key]
         self.budget.spend()
         counters = self.counters
+        if not self.lex_possible(state, comp):
+            counters["pruned_order"] += 1
+            self.failed.add(key)
+            return None
         upper = self.flip_bounds(state, comp)
         if upper is None:
             counters["pruned_penalty"] += 1
@@ -516,7 +556,8 @@ def search(net, start, target, max_visited=DEFAULT_MAX_VISITED, max_seconds=DEFA
         For a budget that is not a positive int / number or None.
     """
     budget = _Budget(max_visited, max_seconds)
-    counters = {"expanded": 0, "parts": 0, "relevant": 0, "pruned_penalty": 0, "pruned_forward": 0}
+    counters = {"expanded": 0, "parts": 0, "relevant": 0, "pruned_penalty": 0, "pruned_forward": 0,
+                "pruned_order": 0}
     try:
         if start == target:
             return None
