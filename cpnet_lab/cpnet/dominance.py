@@ -297,7 +297,7 @@ class _Part:
                 return False
         return True
 
-    def flip_bounds(self, state, comp):
+    def flip_bounds(self, state, comp, pinned=frozenset()):
         """Upper bounds on the flips of each variable of ``comp`` (dict), or None if the target is
         provably out of reach.
 
@@ -327,6 +327,8 @@ class _Part:
         if np.any(u < differs):
             return None
         upper = dict(zip(comp, u.tolist()))
+        for i in pinned:                  # forward pruning keeps one value: no flip
+            upper[i] = 0
         lower = dict(zip(comp, differs.tolist()))
         blocked = {}
         for c in comp:
@@ -395,6 +397,60 @@ class _Part:
             allowed[i] = reach & _closure({self.target[i]}, keys, rows, pos, better=not self.improving)
         return allowed
 
+    def bounds_fixpoint(self, state, comp, upper):
+        """Forward pruning and flip bounds in turn until no more variables are pinned; kept value
+        sets (dict) or None if the target is out of reach."""
+        while True:
+            allowed = self.forward(state, comp, upper)
+            if allowed is None:
+                return None
+            pinned = frozenset(i for i in comp if len(allowed[i]) == 1 and upper[i])
+            if not pinned:
+                return allowed
+            upper = self.flip_bounds(state, comp, pinned.union(i for i in comp if not upper[i]))
+            if upper is None:
+                return None
+
+    def free_leaf(self, state, comp):
+        """``(i, now)`` for a differing variable ``i`` of ``comp`` with no child in ``comp`` that can
+        move straight to its target now (``now`` True) or as the last flip, in the final context; or None.
+
+        No variable of ``comp`` reads such an ``i``, so any witness stays a
+        witness with ``i``'s flips replaced by that one flip: ``i`` is settled
+        without branching (*least variable flipping*, Boutilier et al. 2004).
+        """
+        inside = set(comp)
+        target, pos, row = self.target, self.pos, self.row
+        sub = None
+        for i in reversed(comp):
+            if state[i] == target[i] or inside.intersection(self.children[i]):
+                continue
+            if sub is None:
+                sub = list(state)
+                for j in comp:
+                    sub[j] = target[j]
+            for now, context in ((True, state), (False, sub)):
+                p = pos[i].get(row(i, context))
+                if p is not None and (p[target[i]] < p[state[i]]) == self.improving:
+                    return i, now
+        return None
+
+    def solve_leaf(self, state, comp, i, now):
+        """Flips solving ``comp`` with the free leaf ``i`` (see :meth:`free_leaf`) flipped first or last."""
+        flip = (i, self.target[i])
+        if now:
+            state = list(state)
+            state[i] = self.target[i]
+            flips, rest = [flip], self.components(state, comp)
+        else:
+            flips, rest = [], self.components(state, tuple(j for j in comp if j != i))
+        for sub in rest:
+            found = self.solve(state, sub)
+            if found is None:
+                return None
+            flips += found
+        return flips if now else flips + [flip]
+
     def solve(self, state, comp):
         """Improving flips ``[(local var, value), ...]`` taking ``comp`` of ``state`` to the target, or None."""
         outside = sorted({j for i in comp for j in self.par[i]}.difference(comp))
@@ -405,6 +461,11 @@ class _Part:
             return self.solved[key]
         self.budget.spend()
         counters = self.counters
+        leaf = self.free_leaf(state, comp)
+        if leaf is not None:
+            flips = self.solve_leaf(state, comp, *leaf)
+            (self.failed.add(key) if flips is None else self.solved.__setitem__(key, flips))
+            return flips
         if not self.lex_possible(state, comp):
             counters["pruned_order"] += 1
             self.failed.add(key)
@@ -414,7 +475,7 @@ class _Part:
             counters["pruned_penalty"] += 1
             self.failed.add(key)
             return None
-        allowed = self.forward(state, comp, upper)
+        allowed = self.bounds_fixpoint(state, comp, upper)
         if allowed is None:
             counters["pruned_forward"] += 1
             self.failed.add(key)
