@@ -26,15 +26,22 @@ Method, for the query "does ``better`` dominate ``worse``?":
    of Laing, Thwaites & Gosling (2019) also uses, split into one potential
    per variable: ``phi_Y = sum_X paths(X -> Y) * pos_X`` falls by at least 1
    when ``Y`` flips and never rises otherwise, so ``phi_Y(worse) -
-   phi_Y(better)`` bounds the flips of ``Y`` (the penalty is the sum of the
-   ``phi_Y``, so this prunes at least as often).  These upper bounds meet
-   lower bounds (a differing variable flips, a binary one an odd number of
-   times iff it differs, a parent flips between two flips of a binary child
-   and before its first one if the context forbids it), passed from
-   children to parents.  Then *forward pruning* (Boutilier et al. 2004,
-   Sec. 5): in topological order each variable keeps only the values on an
-   improving path from its value to its target under some context of its
-   parents' kept values (a variable with no flip to spare keeps one value).
+   phi_Y(better)`` bounds the flips of ``Y``.  A binary variable flips an odd
+   number of times iff it differs, and a parent flips between two of its
+   flips, before the first if worse's context keeps its value and after the
+   last if better's context does not prefer its final value; so its flips are
+   at most its parents' plus ``1 - blocked ends`` (bounds passed from parents
+   to children, with parity) and its lower bound is passed to its parents.
+   Then *forward pruning* (Boutilier et al. 2004, Sec. 5): in topological
+   order each variable keeps only the values on an improving path from its
+   value to its target under some context of its parents' kept values; a
+   variable left with one value flips 0 times, which tightens the bounds
+   again (iterated to a fixpoint).  A differing variable with no differing
+   ancestor must also improve in its current context (the lexicographic
+   order of a topological order is consistent with every improving flip).
+   A *free leaf* -- a differing variable no other of the part reads, whose
+   target value its context prefers now or at the end -- is flipped then
+   without branching (*least variable flipping*).
 3. **Search**: depth-first over improving flips of the part's variables,
    flips to a target value and flips late in topological order first,
    alternating with the same search from ``better`` over worsening flips
@@ -47,15 +54,15 @@ from __future__ import annotations
 import functools
 import itertools
 import math
-import numbers
 import sys
-import time
 
 import numpy as np
 
 from cpnet_lab.cpnet import ordering
+from cpnet_lab.cpnet.pruning_helpers import binary_kept, closure, find, path_weights
+from cpnet_lab.cpnet.search_budget import Budget, RoundOver, check_seconds, check_visited
 from cpnet_lab.errata import Erratum
-from cpnet_lab.errors import CPNetError, DominanceUndecided
+from cpnet_lab.errors import DominanceUndecided
 
 __all__ = ["DEFAULT_MAX_VISITED", "DEFAULT_MAX_SECONDS", "search", "compare",
            "relevant_parts", "ERRATA"]
@@ -67,59 +74,6 @@ DEFAULT_MAX_SECONDS = 10.0
 #: Largest product of kept parent values forward pruning enumerates per variable; above it
 #: the variable keeps its whole domain (still sound, only less pruning).
 FORWARD_PRUNING_ROWS = 4096
-
-
-class _Budget:
-    """Counts expanded outcomes and watches the clock; raises DominanceUndecided when either runs out."""
-
-    __slots__ = ("max_visited", "max_seconds", "deadline", "expanded", "cap")
-
-    def __init__(self, max_visited, max_seconds):
-        self.max_visited = _check_visited(max_visited)
-        self.max_seconds = _check_seconds(max_seconds)
-        self.deadline = None if self.max_seconds is None else time.perf_counter() + self.max_seconds
-        self.expanded = 0
-        self.cap = None           # end of the current round of an alternating search
-
-    def spend(self):
-        self.expanded += 1
-        if self.cap is not None and self.expanded > self.cap:
-            raise _RoundOver
-        if self.max_visited is not None and self.expanded > self.max_visited:
-            raise DominanceUndecided(
-                f"dominance query undecided: the search expanded max_visited={self.max_visited} outcomes "
-                f"without an answer; pass a larger max_visited (or max_visited=None for no bound) to "
-                f"dominates, flipping_sequence or compare")
-        if self.deadline is not None and not self.expanded & 15 and time.perf_counter() > self.deadline:
-            raise DominanceUndecided(
-                f"dominance query undecided: the search ran past max_seconds={self.max_seconds} "
-                f"({self.expanded} outcomes expanded); pass a larger max_seconds (or max_seconds=None "
-                f"for no bound) to dominates, flipping_sequence or compare")
-
-
-class _RoundOver(Exception):
-    """One direction's round of the alternating search used its share; the other direction goes next."""
-
-
-def _check_visited(value):
-    if value is None:
-        return None
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
-        raise CPNetError(f"max_visited must be None or an int >= 1, got {value!r} ({type(value).__name__})")
-    if value < 1:
-        raise CPNetError(f"max_visited must be at least 1, got {value!r}")
-    return int(value)
-
-
-def _check_seconds(value):
-    if value is None:
-        return None
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
-        raise CPNetError(f"max_seconds must be None or a positive number, got {value!r} "
-                         f"({type(value).__name__})")
-    if not math.isfinite(value) or value <= 0:
-        raise CPNetError(f"max_seconds must be a positive finite number, got {value!r}")
-    return float(value)
 
 
 def relevant_parts(net, start, target):
@@ -190,7 +144,7 @@ class _Part:
         self.children = tuple(tuple(c) for c in children)
         self.start = tuple(start[g] for g in members)
         self.target = tuple(target[g] for g in members)
-        self.paths, self.exact = _path_weights(self.children, self.size)
+        self.paths, self.exact = path_weights(self.children, self.size)
         self.lookup = self._position_table()
         self.binary = np.array([d == 2 for d in self.size], dtype=np.int64)
         anc = [0] * m
@@ -230,12 +184,12 @@ class _Part:
             for j in par[i]:
                 if j not in relevant:
                     continue
-                a, b = _find(root, i), _find(root, j)
+                a, b = find(root, i), find(root, j)
                 if a != b:
                     root[a] = b
         groups = {}
         for i in sorted(relevant):
-            groups.setdefault(_find(root, i), []).append(i)
+            groups.setdefault(find(root, i), []).append(i)
         return sorted((tuple(g) for g in groups.values()), key=len)
 
     def _position_table(self):
@@ -387,14 +341,14 @@ class _Part:
                 if k in rows:
                     keys.append(k)
             if self.size[i] == 2:
-                allowed[i] = _binary_kept(state[i], self.target[i], {rows[k][0] for k in keys}, self.improving)
+                allowed[i] = binary_kept(state[i], self.target[i], {rows[k][0] for k in keys}, self.improving)
                 if allowed[i] is None:
                     return None
                 continue
-            reach = _closure({state[i]}, keys, rows, pos, better=self.improving)
+            reach = closure({state[i]}, keys, rows, pos, better=self.improving)
             if self.target[i] not in reach:
                 return None
-            allowed[i] = reach & _closure({self.target[i]}, keys, rows, pos, better=not self.improving)
+            allowed[i] = reach & closure({self.target[i]}, keys, rows, pos, better=not self.improving)
         return allowed
 
     def bounds_fixpoint(self, state, comp, upper):
@@ -530,62 +484,6 @@ class _Part:
         return None
 
 
-def _path_weights(children, sizes):
-    """``paths[X, Y]``: sum over directed paths X -> ... -> Y of the product of ``|D(C)| - 1`` over
-    the path's nodes after X (1 on the diagonal); and which columns fit int64 exactly.
-
-    With these weights, ``phi_Y(o) = sum_X paths[X, Y] * pos_X(o)`` drops by at least 1 when ``Y``
-    flips and never rises when another variable flips: the penalty of Li et al. (their weight
-    is the row sum) split into one potential per variable.
-    """
-    m = len(sizes)
-    exact_rows = np.eye(m, dtype=np.int64)
-    approx = np.eye(m)                          # float copy to detect int64 overflow
-    for x in range(m - 1, -1, -1):              # local order is topological: children come later
-        for c in children[x]:
-            exact_rows[x] += (sizes[c] - 1) * exact_rows[c]
-            approx[x] += (sizes[c] - 1) * approx[c]
-    exact = approx.max(axis=0, initial=0) * m * max(sizes) < 2.0 ** 52
-    return np.where(exact, exact_rows, 0), exact
-
-
-def _find(root, i):
-    while root[i] != i:
-        root[i] = root[root[i]]
-        i = root[i]
-    return i
-
-
-def _binary_kept(s, t, best, improving):
-    """Forward pruning of a binary variable: kept values from ``s`` to ``t`` when the kept
-    rows prefer the values in ``best``; None if ``t`` is out of reach."""
-    up = (1 - s) in best if improving else s in best          # can leave s
-    back = t in best if improving else (1 - t) in best        # can enter t from the other value
-    if s != t:
-        return {0, 1} if up else None
-    return {0, 1} if up and back else {s}
-
-
-def _closure(seed, keys, rows, pos, better):
-    """Values reachable from ``seed`` by improving (``better``) or worsening steps under the rows ``keys``."""
-    found = set(seed)
-    grew = True
-    while grew:
-        grew = False
-        for k in keys:
-            order, rank = rows[k], pos[k]
-            if better:
-                cut = max(rank[v] for v in found)
-                new = order[:cut]
-            else:
-                cut = min(rank[v] for v in found)
-                new = order[cut + 1:]
-            before = len(found)
-            found.update(new)
-            grew |= len(found) != before
-    return found
-
-
 def search(net, start, target, max_visited=DEFAULT_MAX_VISITED, max_seconds=DEFAULT_MAX_SECONDS, stats=None):
     """A witness path from ``start`` to ``target`` (index tuples), or None if there is none.
 
@@ -616,7 +514,7 @@ def search(net, start, target, max_visited=DEFAULT_MAX_VISITED, max_seconds=DEFA
     CPNetError
         For a budget that is not a positive int / number or None.
     """
-    budget = _Budget(max_visited, max_seconds)
+    budget = Budget(max_visited, max_seconds)
     counters = {"expanded": 0, "parts": 0, "relevant": 0, "pruned_penalty": 0, "pruned_forward": 0,
                 "pruned_order": 0}
     try:
@@ -671,7 +569,7 @@ def _alternate(forward, backward, comp, budget):
             budget.cap = budget.expanded + share
             try:
                 found = _solve(part, comp)
-            except _RoundOver:
+            except RoundOver:
                 continue
             finally:
                 budget.cap = None
@@ -716,8 +614,8 @@ def compare(net, a, b, max_visited=DEFAULT_MAX_VISITED, max_seconds=DEFAULT_MAX_
         ``"undecided"`` when a budget ran out and the other direction did not
         prove dominance (asymmetry settles the pair when it does).
     """
-    _check_visited(max_visited)
-    _check_seconds(max_seconds)
+    check_visited(max_visited)
+    check_seconds(max_seconds)
     if a == b:
         return "equal"
     try:
