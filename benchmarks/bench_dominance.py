@@ -114,6 +114,7 @@ def brute_force_check():
 
 
 def main():
+    load_before = os.getloadavg()
     checked = brute_force_check()
     print(f"brute force agrees on {checked} queries at n = {BRUTE_N}", flush=True)
     rows = []
@@ -134,8 +135,9 @@ def main():
              f"worst <= 1 s ({'met' if met['max'] else f'MISSED: worst {worst / 1e3:.2f} s'}), zero budget "
              f"exhaustions ({'met' if not exhausted else f'MISSED: {exhausted}'}). Brute force (reachability "
              f"over all improving flips) agrees on {checked}/{checked} queries at n = {BRUTE_N}. Load average "
-             f"at the end {load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f} on the shared machine (times include "
-             f"waiting for a core).")
+             f"(1 / 5 / 15 min) {load_before[0]:.1f} / {load_before[1]:.1f} / {load_before[2]:.1f} at the start "
+             f"and {load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f} at the end on the shared 2-core machine (times "
+             f"include waiting for a core).")
     append_results("CP-net dominance queries at n = 40 (bench_dominance.py)",
                    ["in-degree", "pairs", "queries", "dominating", "undecided", "min ms", "median ms",
                     "p90 ms", "p99 ms", "max ms", "over 1 s", "median expanded", "max expanded"], rows, notes)
