@@ -36,9 +36,10 @@ Method, for the query "does ``better`` dominate ``worse``?":
    order each variable keeps only the values on an improving path from its
    value to its target under some context of its parents' kept values; a
    variable left with one value flips 0 times, which tightens the bounds
-   again (iterated to a fixpoint).  A differing variable with no differing
-   ancestor must also improve in its current context (the lexicographic
-   order of a topological order is consistent with every improving flip).
+   again (iterated to a fixpoint).  As a fast path before the bounds, a
+   differing variable with no differing ancestor must improve in its current
+   context (the lexicographic order of a topological order is consistent
+   with every improving flip).
    A *free leaf* -- a differing variable no other of the part reads, whose
    target value its context prefers now or at the end -- is flipped then
    without branching (*least variable flipping*).
@@ -236,6 +237,8 @@ class _Part:
         differing ancestor comes first in some topological order, so its target
         value must beat its start value in the current context (a missing CPT
         row refutes too: no flip of it is possible while its ancestors agree).
+        A fast path: the flip bounds imply it where the potentials are exact,
+        but it needs no NumPy work.
         """
         target, anc = self.target, self.anc
         differ = 0
@@ -500,7 +503,8 @@ def search(net, start, target, max_visited=DEFAULT_MAX_VISITED, max_seconds=DEFA
     stats : dict, optional
         Filled with counters: ``expanded`` (sub-problems expanded), ``parts``
         (independent parts at the start), ``relevant`` (variables that can
-        matter), ``pruned_penalty`` and ``pruned_forward`` (sub-problems refuted).
+        matter), ``pruned_penalty``, ``pruned_forward`` and ``pruned_order`` (sub-problems refuted by
+        the flip bounds, forward pruning, or the lexicographic-order test).
 
     Returns
     -------
