@@ -577,7 +577,7 @@ class CPNet:
             Budgets, as for :meth:`dominates`.
         stats : dict, optional
             Filled with search counters (``expanded``, ``parts``, ``relevant``,
-            ``pruned_penalty``, ``pruned_forward``, ``forward_pruned_values``).
+            ``pruned_penalty``, ``pruned_forward``, ``pruned_order``).
 
         Returns
         -------
