@@ -29,7 +29,10 @@ __all__ = [
     "derived_dir",
     "figures_dir",
     "notebooks_dir",
+    "build_dir",
+    "stamped_figures_dir",
     "ensure_dir",
+    "display_path",
 ]
 
 _PACKAGE_DIR = Path(__file__).resolve().parent
@@ -99,6 +102,41 @@ def notebooks_dir() -> Path:
     return project_root() / "notebooks"
 
 
+def build_dir() -> Path:
+    """Return ``build/`` of the checkout: untracked outputs (executed notebooks, stamped figures)."""
+    return project_root() / "build"
+
+
+def stamped_figures_dir() -> Path:
+    """Return where figures of a run with non-default parameters go.
+
+    ``CPNET_LAB_FIGURES`` when it is set (the user moved the figures away from
+    the committed ones), else ``build/figures/``: never the committed
+    ``figures/``.
+    """
+    if os.environ.get("CPNET_LAB_FIGURES"):
+        return figures_dir()
+    return build_dir() / "figures"
+
+
+def _raw_dirs() -> list[Path]:
+    """The checkout's ``data/raw`` and the configured one (``CPNET_LAB_DATA``), resolved."""
+    dirs = [raw_dir().resolve()]
+    try:
+        checkout = (project_root() / "data" / "raw").resolve()
+    except CpnetLabError:
+        return dirs
+    return dirs if checkout in dirs else dirs + [checkout]
+
+
+def _origin(path: Path) -> str:
+    """`` (CPNET_LAB_FIGURES=...)`` when the path came from that variable, for messages."""
+    value = os.environ.get("CPNET_LAB_FIGURES")
+    if value and Path(value).expanduser().resolve() in (path, *path.parents):
+        return f" (CPNET_LAB_FIGURES={value!r})"
+    return ""
+
+
 def ensure_dir(path: Path) -> Path:
     """Create ``path`` (and parents) if missing and return it.
 
@@ -106,7 +144,7 @@ def ensure_dir(path: Path) -> Path:
     ----------
     path : str or os.PathLike
         Directory to create; relative paths are resolved against the current
-        working directory.
+        working directory, symbolic links are followed.
 
     Returns
     -------
@@ -116,11 +154,49 @@ def ensure_dir(path: Path) -> Path:
     Raises
     ------
     CpnetLabError
-        If ``path`` is :func:`raw_dir` or lies below it (data/raw/ is immutable).
+        If ``path`` is, or lies below, a ``data/raw`` directory (the
+        checkout's or the configured one: data/raw/ is immutable), or it
+        cannot be created (a file in the way, no permission); the message
+        names the path and the variable it came from.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     ensure_dir(Path(tmp) / "a" / "b").is_dir()
+    True
+    >>> ensure_dir(raw_dir() / "figures")
+    Traceback (most recent call last):
+    ...
+    cpnet_lab.errors.CpnetLabError: refusing to write into .../data/raw/figures: data/raw/ is immutable
     """
-    path = Path(path).resolve()
-    raw = raw_dir().resolve()
-    if path == raw or raw in path.parents:
-        raise CpnetLabError(f"refusing to create {path}: data/raw/ is immutable")
-    path.mkdir(parents=True, exist_ok=True)
+    if not isinstance(path, (str, os.PathLike)):
+        raise CpnetLabError(f"directory must be a path, got {type(path).__name__} {path!r}")
+    path = Path(path).expanduser().resolve()
+    for raw in _raw_dirs():
+        if path == raw or raw in path.parents:
+            raise CpnetLabError(f"refusing to write into {path}{_origin(path)}: data/raw/ is immutable")
+    if path.exists() and not path.is_dir():
+        raise CpnetLabError(f"cannot use {path}{_origin(path)} as a directory: it is a file")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise CpnetLabError(f"cannot create directory {path}{_origin(path)}: "
+                            f"{exc.strerror or exc}") from exc
     return path
+
+
+def display_path(path: Path) -> str:
+    """``path`` relative to the checkout when it lies inside it, for messages in notebooks.
+
+    Examples
+    --------
+    >>> display_path(figures_dir() / "fig6_cpnet.png")
+    'figures/fig6_cpnet.png'
+    """
+    path = Path(path)
+    try:
+        return path.resolve().relative_to(project_root()).as_posix()
+    except (ValueError, CpnetLabError):
+        return str(path)

@@ -97,3 +97,87 @@ def test_errata_table_is_well_formed():
         errata.Erratum("k", "w", "typo", "p", "o", "y")
     with pytest.raises(ValueError, match="unknown stage or module"):
         errata.table("nonexistent")
+
+
+# ------------------------------------------------------------------ where exports go
+class _FakeShell:
+    """Just what figures.run_stamp reads from an IPython shell."""
+
+    def __init__(self, namespace):
+        self.user_ns = namespace
+
+
+def _notebook_04():
+    return paths.notebooks_dir() / "04_cpnet_structure_learning.ipynb"
+
+
+def _kernel(monkeypatch, **values):
+    from cpnet_lab import notebook_conventions as conventions
+
+    source = conventions.parameters_source(_notebook_04().read_text())
+    namespace = {"In": ["", source, "import cpnet_lab"]}
+    namespace.update(conventions.parameter_defaults(_notebook_04().read_text()))
+    namespace.update(values)
+    monkeypatch.setattr(figures, "_shell", lambda: _FakeShell(namespace))
+    return namespace
+
+
+def test_saved_line_is_short_and_relative():
+    saved = figures.Saved([paths.figures_dir() / "x.png", paths.figures_dir() / "x.pdf"],
+                          figures._note([paths.figures_dir() / "x.png", paths.figures_dir() / "x.pdf"], ""))
+    assert saved.note == "saved figures/x.png, .pdf"
+    assert str(paths.project_root()) not in repr(saved)
+    assert saved._ipython_display_() is None
+
+
+def test_default_parameters_write_the_canonical_figures(monkeypatch):
+    _kernel(monkeypatch)
+    assert figures.run_stamp() is None
+    directory, stem, why = figures._destination("fig6_cpnet", None)
+    assert (directory, stem, why) == (paths.figures_dir(), "fig6_cpnet", "")
+
+
+def test_other_parameters_are_stamped_outside_figures(monkeypatch, tmp_path, capsys):
+    monkeypatch.setenv("CPNET_LAB_ROOT", str(paths.project_root()))
+    _kernel(monkeypatch, ALPHA2=0.8)
+    stamp = figures.run_stamp()
+    assert stamp == {"changed": {"ALPHA2": 0.8}, "notebook": _notebook_04().name}
+    monkeypatch.setenv("CPNET_LAB_FIGURES", str(tmp_path))   # stamped files go there, not build/
+    saved = figures.save(_figure(), "fig6_cpnet")
+    assert [p.name for p in saved] == ["fig6_cpnet__ALPHA2-0.8.png", "fig6_cpnet__ALPHA2-0.8.pdf"]
+    assert all(p.parent == tmp_path.resolve() for p in saved)
+    printed = capsys.readouterr().out
+    assert "ALPHA2 = 0.8" in printed and "fig6_cpnet.* is unchanged" in printed
+
+
+def test_a_kernel_outside_the_series_does_not_write_figures(monkeypatch):
+    monkeypatch.setattr(figures, "_shell", lambda: _FakeShell({"In": ["x = 1"]}))
+    assert figures.run_stamp() == {"changed": {}, "notebook": None}
+    directory, stem, why = figures._destination("fig6_cpnet", None)
+    assert directory == paths.stamped_figures_dir() != paths.figures_dir()
+    assert "not a notebook of the series" in why
+
+
+def test_bools_and_numbers_compare_as_parameters():
+    assert figures._same(0.8, 0.80) and figures._same(1, 1.0) and figures._same(None, None)
+    assert not figures._same(True, 1) and not figures._same("0.8", 0.8)
+    assert figures._same(np.arange(3), np.arange(3)) and not figures._same(np.arange(3), [0, 1])
+
+
+def test_papermill_run_at_other_thresholds_leaves_figures_unchanged(tmp_path):
+    """Notebook 04 at α2 = 0.8 through papermill: stamped files in build/figures/, figures/ untouched."""
+    import subprocess
+    import sys
+
+    before = {p.name: (p.stat().st_mtime_ns, p.read_bytes()) for p in paths.figures_dir().iterdir()}
+    out = tmp_path / "04.ipynb"
+    done = subprocess.run([sys.executable, "-m", "papermill", "--cwd", str(paths.notebooks_dir()),
+                           "--log-level", "ERROR", str(_notebook_04()), str(out),
+                           "-p", "ALPHA2", "0.8", "-p", "GRID_STEP", "0.1"],
+                          capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    after = {p.name: (p.stat().st_mtime_ns, p.read_bytes()) for p in paths.figures_dir().iterdir()}
+    assert after == before
+    stamped = paths.build_dir() / "figures" / "fig6_cpnet__ALPHA2-0.8_GRID_STEP-0.1.png"
+    assert stamped.is_file()
+    assert "figures/fig6_cpnet.* is unchanged" in out.read_text()
