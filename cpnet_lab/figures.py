@@ -46,7 +46,8 @@ DPI = 150
 #: Formats written by :func:`save` by default.
 FORMATS = ("png", "pdf")
 
-_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_\-]*")
+# A dot only before a digit ("a1-0.30"), so no extension and no "..".
+_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_\-]*(?:\.[0-9][A-Za-z0-9_\-]*)*")
 _METADATA = {
     "png": {"Software": None},
     "pdf": {"Creator": None, "Producer": None, "CreationDate": None, "ModDate": None},
@@ -57,7 +58,8 @@ _METADATA = {
 def _check_name(name: str) -> str:
     if not isinstance(name, str) or not _NAME.fullmatch(name):
         raise InputError(
-            f"figure name {name!r} must be letters, digits, '_' or '-' (no path, no extension)"
+            f"figure name {name!r} must be letters, digits, '_', '-' and '.' before a digit "
+            "(no path, no extension, no trailing newline)"
         )
     return name
 
@@ -246,7 +248,8 @@ def save(fig, name: str, formats: Iterable[str] = FORMATS, directory: Path | Non
     fig : matplotlib.figure.Figure
         The figure to write.
     name : str
-        File stem, e.g. ``"fig1_arm_model"``; letters, digits, ``_`` and ``-``.
+        File stem, e.g. ``"fig1_arm_model"``; letters, digits, ``_``, ``-``
+        and ``.`` before a digit (``"fig6_cpnet_a1-0.30"``).
     formats : iterable of str, optional
         Any of ``"png"``, ``"pdf"``, ``"svg"``.  Default ``("png", "pdf")``.
     directory : pathlib.Path, optional

@@ -68,7 +68,9 @@ def test_explorer_sliders_and_rerender():
     explorer.alpha1_slider.value = 0.2
     assert explorer.renders == 3
     assert explorer.rendering.learned.structure.alpha1 == pytest.approx(0.2)
-    assert not plt.get_fignums() or explorer.rendering.figure.number not in plt.get_fignums()
+    assert not plt.get_fignums()                       # the picture never goes through pyplot
+    assert "no edge" in explorer.info.value and "0.99" in explorer.info.value
+    assert bytes(explorer.image.value[:4]) == b"\x89PNG"
     bundle = explorer._repr_mimebundle_()
     assert "application/vnd.jupyter.widget-view+json" in bundle
 
@@ -82,7 +84,86 @@ def test_explorer_passes_options_and_database():
 
 
 @pytest.mark.parametrize("kwargs", [{"alpha1": 1.5}, {"alpha2": float("nan")}, {"step": 0},
-                                    {"alpha1": True}, {"cycles": "ignore"}])
+                                    {"alpha1": True}, {"alpha1": "0.3"}, {"step": "0.1"},
+                                    {"cycles": "ignore"}])
 def test_explorer_bad_input(kwargs):
     with pytest.raises(LearningError):
         widgets.alpha_explorer(**kwargs)
+
+
+def test_render_refuses_alpha_as_a_string(counts):
+    with pytest.raises(LearningError, match="'0.5'"):
+        widgets.render(counts, "0.5", 0.7)
+    with pytest.raises(LearningError, match="alpha2.*True"):
+        widgets.render(counts, 0.5, True)
+
+
+def _extents(fig):
+    """Display boxes of the nodes, CPT boxes and edge labels of a rendering, by gid."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    ax = fig.axes[0]
+    found = {"node": [], "cpt": [], "edge-label": []}
+    for patch in ax.patches:
+        if (patch.get_gid() or "").startswith("node:"):
+            found["node"].append((patch.get_gid(), patch.get_window_extent(renderer)))
+    for text in ax.texts:
+        kind = (text.get_gid() or "").split(":")[0]
+        if kind in ("cpt", "edge-label"):
+            found[kind].append((text.get_gid(), text.get_bbox_patch().get_window_extent(renderer)))
+    return found
+
+
+def _unique_nets(counts, step):
+    """One (alpha1, alpha2) per distinct drawing on a grid of thresholds."""
+    import json
+
+    import numpy as np
+
+    seen = {}
+    grid = np.round(np.arange(0.0, 1.0 + step / 2, step), 6)
+    for a1 in grid:
+        for a2 in grid:
+            learned = learning.learn(counts, float(a1), float(a2))
+            net = learning.build_cpnet(learned)
+            key = json.dumps(net.to_dict(), sort_keys=True, default=str) + str(learned.structure.edges)
+            seen.setdefault(key, (float(a1), float(a2)))
+    return list(seen.values())
+
+
+@pytest.mark.parametrize("step", [0.1, pytest.param(0.05, marks=pytest.mark.slow)])
+def test_cpt_boxes_never_overlap_nodes_labels_or_each_other(counts, step):
+    """Every distinct network on a grid of (α1, α2): fixed size, boxes clear and inside."""
+    figure = widgets.new_figure()
+    thresholds = _unique_nets(counts, step)
+    assert len(thresholds) > 10
+    for a1, a2 in thresholds:
+        rendering = widgets.render(counts, a1, a2, figure=figure)
+        assert rendering.figure.get_size_inches().tolist() == list(widgets.FIGSIZE)
+        found = _extents(rendering.figure)
+        assert len(found["cpt"]) == len(rendering.learned.parents) == len(found["node"]) == 9
+        frame = rendering.figure.bbox.padded(0.5)      # half a pixel of rounding
+        for gid, box in found["cpt"]:
+            assert frame.x0 <= box.x0 and box.x1 <= frame.x1 and frame.y0 <= box.y0 and box.y1 <= frame.y1, \
+                (a1, a2, gid, "cut off")
+            for other_kind in ("node", "edge-label", "cpt"):
+                for other_gid, other in found[other_kind]:
+                    if other_gid != gid:
+                        assert not box.overlaps(other), (a1, a2, gid, other_gid)
+
+
+def test_export_writes_alpha_stamped_files_beside_never_over_the_paper(tmp_path, monkeypatch):
+    monkeypatch.setenv("CPNET_LAB_FIGURES", str(tmp_path))
+    explorer = widgets.alpha_explorer(alpha1=0.3, alpha2=0.8)
+    written = explorer.export()
+    assert [p.name for p in written] == ["fig6_cpnet_a1-0.30_a2-0.80.png", "fig6_cpnet_a1-0.30_a2-0.80.pdf",
+                                         "fig6_cpnet_a1-0.30_a2-0.80_cpt.csv"]
+    assert all(p.parent == (tmp_path / "explorer").resolve() and p.is_file() for p in written)
+    assert "fig6_cpnet_a1-0.30_a2-0.80.png" in explorer.export_note.value
+    assert "Variable" in written[2].read_text().splitlines()[0]
+
+
+def test_fresh_figure_and_in_place_redraw_draw_the_same(counts):
+    fresh = widgets.render(counts, 0.4, 0.5)
+    again = widgets.render(counts, 0.4, 0.5, figure=widgets.render(counts, 0.9, 0.9).figure)
+    assert fresh.png() == again.png()
