@@ -72,8 +72,11 @@ check-figures:
 # Token authentication stays on (the URL with the token is printed). As root (containers), Jupyter
 # refuses to start without --allow-root; LAB_ARGS adds any other option, e.g. LAB_ARGS=--no-browser.
 LAB_ARGS ?=
+# Saves and autosaves write notebooks as the repository stores them (no outputs, no counts):
+# cpnet_lab.notebook_conventions.strip_before_save, so `git status` stays clean after Run All.
 lab: $(STAMP) git-filters
 	MPLBACKEND=$(INLINE_BACKEND) $(BIN)/jupyter lab --notebook-dir=notebooks \
+	    --ContentsManager.pre_save_hook=cpnet_lab.notebook_conventions.strip_before_save \
 	    $(if $(filter 0,$(shell id -u)),--allow-root) $(LAB_ARGS)
 
 # nbstripout as the repository's git filter (.gitattributes names it): outputs, execution counts and

@@ -28,7 +28,14 @@ from pathlib import Path
 
 from cpnet_lab.errors import NotebookError
 
-__all__ = ["check_notebook", "parameters_source", "parameter_defaults", "main"]
+__all__ = ["check_notebook", "parameters_source", "parameter_defaults", "strip_before_save",
+           "STORED_METADATA", "main"]
+
+#: The notebook-level metadata every notebook of the series is stored with.
+STORED_METADATA = {
+    "kernelspec": {"display_name": "Python 3", "language": "python", "name": "python3"},
+    "language_info": {"name": "python"},
+}
 
 _RELATIVE_PATH = re.compile(r"""["']\.\.?/""")
 
@@ -175,6 +182,53 @@ def check_notebook(path: Path) -> list[str]:
     if last_md and not re.search(r"summary", _source(last_md[-1]), re.IGNORECASE):
         problems.append("last Markdown cell has no summary")
     return problems
+
+
+def strip_before_save(model, path=None, contents_manager=None, **kwargs):
+    """Jupyter server pre-save hook: write notebooks to disk as the repository stores them.
+
+    ``make lab`` installs it (``--ContentsManager.pre_save_hook``), so that a
+    save or an autosave in JupyterLab writes the notebook without outputs and
+    execution counts and with :data:`STORED_METADATA` (the kernel would write
+    its own display name and language details): ``git status`` stays clean
+    after Run All, while the outputs stay on the page until the tab is closed.
+    The git filter (nbstripout, ``.gitattributes``) guards commits made
+    from other editors.
+
+    Parameters
+    ----------
+    model : dict
+        The contents model being saved; changed in place when it is a notebook.
+    path : str, optional
+        The notebook's path relative to the server root (unused).
+    contents_manager : object, optional
+        The server's contents manager (unused).
+
+    Examples
+    --------
+    >>> model = {"type": "notebook", "content": {"metadata": {"kernelspec": {"name": "python3"}},
+    ...          "nbformat": 4, "nbformat_minor": 5, "cells": [{"cell_type": "code", "id": "a1",
+    ...          "metadata": {}, "source": "1 + 1", "execution_count": 3,
+    ...          "outputs": [{"output_type": "execute_result", "data": {"text/plain": "2"},
+    ...                       "metadata": {}, "execution_count": 3}]}]}}
+    >>> strip_before_save(model)
+    >>> cell = model["content"]["cells"][0]
+    >>> cell["outputs"], cell["execution_count"], cell["id"]
+    ([], None, 'a1')
+    >>> model["content"]["metadata"]["kernelspec"]["display_name"]
+    'Python 3'
+    """
+    if not isinstance(model, dict) or model.get("type") != "notebook":
+        return
+    import copy
+
+    import nbformat
+    from nbstripout import strip_output
+
+    notebook = nbformat.from_dict(model["content"])
+    strip_output(notebook, keep_output=False, keep_count=False, keep_id=True)
+    notebook.metadata.update(copy.deepcopy(STORED_METADATA))
+    model["content"] = notebook
 
 
 def main(argv: list[str] | None = None) -> int:
