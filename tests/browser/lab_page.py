@@ -174,14 +174,22 @@ def run_all(page, seconds: float = 300) -> float:
     start = time.monotonic()
     menu(page, "Run", "Run All Cells")
     page.wait_for_timeout(500)
-    deadline = start + seconds
+    deadline, retries = start + seconds, 3
     while True:
         marks = prompts(page)
         if marks and all(m.startswith("[") and m[1:-2].isdigit() for m in marks) and \
                 kernel_status(page) == "idle":
             return time.monotonic() - start
-        if time.monotonic() > deadline:
-            raise TimeoutError(f"Run All not finished after {seconds} s: prompts {marks}")
+        started = any(m != "[ ]:" for m in marks)
+        if not started and retries and time.monotonic() > start + 8 * (4 - retries):
+            # the status bar can say Idle before the kernel's connection takes requests
+            retries -= 1
+            menu(page, "Run", "Run All Cells")
+        if time.monotonic() > deadline or (not started and time.monotonic() > start + 30):
+            SHOTS.mkdir(parents=True, exist_ok=True)
+            page.screenshot(path=str(SHOTS / "run_all_timeout.png"))
+            raise TimeoutError(f"Run All not finished after {time.monotonic() - start:.0f} s: "
+                               f"prompts {marks}, kernel {kernel_status(page)!r} (see run_all_timeout.png)")
         page.wait_for_timeout(500)
 
 
