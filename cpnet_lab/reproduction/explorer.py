@@ -193,7 +193,8 @@ class AlphaExplorer:
     alpha1_slider, alpha2_slider : ipywidgets.FloatSlider
         Range [0, 1], ``continuous_update=False`` (one update per release).
     image : ipywidgets.Image
-        The network, PNG, :data:`FIGSIZE` at 100 dpi.
+        The network, PNG, :data:`FIGSIZE` at 100 dpi (shown at most that wide,
+        smaller on a narrow page, in proportion).
     info : ipywidgets.HTML
         The slider values, the structure's class and the optimum, as text.
     export_button : ipywidgets.Button
@@ -227,17 +228,19 @@ class AlphaExplorer:
         slider = dict(min=0.0, max=1.0, step=float(step), continuous_update=False, readout_format=".2f")
         self.alpha1_slider = widgets.FloatSlider(value=alpha1, description="α1", **slider)
         self.alpha2_slider = widgets.FloatSlider(value=alpha2, description="α2", **slider)
-        width, height = (int(v * _DPI) for v in FIGSIZE)
-        self.image = widgets.Image(format="png", width=width, height=height,
-                                   layout=widgets.Layout(width=f"{width}px", height=f"{height}px",
-                                                         flex="0 0 auto"))
+        # The picture keeps its proportions and shrinks with a narrow page (the readout stays
+        # beside it); its size never depends on the thresholds.
+        width = int(FIGSIZE[0] * _DPI)
+        self.image = widgets.Image(format="png", layout=widgets.Layout(
+            flex="1 1 auto", min_width="320px", max_width=f"{width}px", height="auto",
+            object_fit="contain"))
         self.info = widgets.HTML()
         self.export_button = widgets.Button(description="Export", icon="download",
                                             tooltip="save this network and its CPT table, α-stamped")
         self.export_note = widgets.HTML()
         self.table = widgets.HTML(layout=widgets.Layout(height="240px", overflow="auto"))
         side = widgets.VBox([self.info, self.export_button, self.export_note],
-                            layout=widgets.Layout(width="260px", margin="0 0 0 12px"))
+                            layout=widgets.Layout(flex="0 0 210px", margin="0 0 0 12px"))
         self.widget = widgets.VBox([widgets.HBox([self.alpha1_slider, self.alpha2_slider]),
                                     widgets.HBox([self.image, side]), self.table])
         self.widget.add_class("cpnet-alpha-explorer")

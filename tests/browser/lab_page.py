@@ -230,11 +230,13 @@ def figure_cells(notebook: Path) -> list[bool]:
     return [any(call in s for call in FIGURE_CALLS) for s in sources]
 
 
-def shutdown_kernels(base: str, token: str):
-    """Stop every kernel of the server (REST API), so finished notebooks free their memory."""
+def shutdown_kernel(base: str, token: str, name: str):
+    """Stop the kernel of notebook ``name`` (REST API), so a finished notebook frees its memory."""
     with urllib.request.urlopen(f"{base}/api/sessions?token={token}", timeout=10) as r:
         sessions = json.load(r)
     for session in sessions:
+        if Path(session.get("path", "")).name != name:
+            continue
         request = urllib.request.Request(f"{base}/api/sessions/{session['id']}?token={token}",
                                          method="DELETE")
         urllib.request.urlopen(request, timeout=30).close()

@@ -14,7 +14,7 @@ import pytest
 
 
 from lab_page import (SHOTS, code_cells, error_outputs, figure_cells, images_per_cell, open_notebook, run_all,
-                      save, shutdown_kernels)
+                      save, shutdown_kernel)
 
 from cpnet_lab import paths
 
@@ -63,7 +63,7 @@ def test_run_all_shows_figures_and_no_error(lab, browser_context, pages, name):
         pages[name] = page
     else:
         page.close()
-        shutdown_kernels(base, token)
+        shutdown_kernel(base, token, name)
 
 
 def test_git_status_clean_after_run_all_and_autosave(lab, pages):
@@ -97,7 +97,7 @@ def test_gallery_shows_its_images(pages):
     gallery.scroll_into_view_if_needed()
     count = gallery.evaluate("c => Array.from(c.querySelectorAll('.jp-OutputArea img'))"
                              ".filter(i => i.naturalWidth > 100).length")
-    gallery.screenshot(path=str(SHOTS / "00_gallery.png"))
+    page.screenshot(path=str(SHOTS / "00_gallery.png"))
     assert expected > 0 and count == expected
 
 
@@ -143,6 +143,9 @@ def test_explorer_renders_and_follows_alpha2(pages):
     at_08 = explorer.render(counts, dataset.ALPHA1, 0.8).optimum
     assert _optimum(box) == dataset.PAPER_OPTIMUM
     box.screenshot(path=str(SHOTS / "04_explorer_default.png"))
+    side = box.locator(".cpnet-optimum").first.bounding_box()
+    frame = box.bounding_box()
+    assert side["x"] + side["width"] <= frame["x"] + frame["width"] + 1, "readout cut off"
     start = _picture(box)
     _set_slider(box, 1, 0.8)
     _wait_change(box, start)
