@@ -240,3 +240,30 @@ def shutdown_kernel(base: str, token: str, name: str):
         request = urllib.request.Request(f"{base}/api/sessions/{session['id']}?token={token}",
                                          method="DELETE")
         urllib.request.urlopen(request, timeout=30).close()
+
+
+#: An inline animation: matplotlib's to_jshtml player, or a GIF shown as an image.
+_PANEL = ".jp-NotebookPanel:not(.lm-mod-hidden) "
+ANIMATION = ", ".join(_PANEL + s for s in (".jp-OutputArea .animation img",
+                                           ".jp-OutputArea img[src*='image/gif']",
+                                           ".jp-OutputArea-output[data-mime-type='image/gif'] img"))
+
+
+def animation_frames(page, prefix: Path, shots: int = 3) -> list[bytes]:
+    """Screenshots (PNG bytes) of the first inline animation, 0.7 s apart; [] when there is none.
+
+    A to_jshtml player is started with its Play button first.
+    """
+    player = page.locator(ANIMATION).locator("visible=true")
+    if not player.count():
+        return []
+    frame = player.first
+    frame.scroll_into_view_if_needed()
+    play = page.locator(_PANEL + ".jp-OutputArea .animation button[title='Play']")
+    if play.count():
+        play.first.click()
+    frames = []
+    for k in range(shots):
+        frames.append(frame.screenshot(path=f"{prefix}_{k}.png"))
+        page.wait_for_timeout(700)
+    return frames

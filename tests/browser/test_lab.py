@@ -13,7 +13,7 @@ import time
 import pytest
 
 
-from lab_page import (SHOTS, code_cells, error_outputs, figure_cells, images_per_cell, open_notebook, run_all,
+from lab_page import (SHOTS, animation_frames, code_cells, error_outputs, figure_cells, images_per_cell, open_notebook, run_all,
                       save, shutdown_kernel)
 
 from cpnet_lab import paths
@@ -176,17 +176,6 @@ def test_explorer_export_shows_what_it_wrote(pages, lab):
 def test_animation_is_inline_and_plays(pages):
     """Notebook 07's animation: a JavaScript animation (to_jshtml) or an <img> GIF, whose pixels change."""
     page = _page(pages, "07_ik_replay.ipynb")
-    player = page.locator(".jp-OutputArea .animation img, .jp-OutputArea img[src*='image/gif'], "
-                          ".jp-OutputArea-output[data-mime-type='image/gif'] img")
-    assert player.count() > 0, "no inline animation in notebook 07"
-    frame = player.first
-    frame.scroll_into_view_if_needed()
-    play = page.locator(".jp-OutputArea .animation button[title='Play'], "
-                        ".jp-OutputArea .animation button[onclick*='play_animation']")
-    if play.count():
-        play.first.click()
-    shots = []
-    for k in range(3):
-        shots.append(frame.screenshot(path=str(SHOTS / f"07_animation_{k}.png")))
-        page.wait_for_timeout(700)
-    assert len(set(shots)) > 1, "the animation shows one still frame"
+    frames = animation_frames(page, SHOTS / "07_animation")
+    assert frames, "no inline animation in notebook 07"
+    assert len(set(frames)) > 1, "the animation shows one still frame"
