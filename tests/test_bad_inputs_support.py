@@ -100,6 +100,7 @@ def case_animation_fps_as_string(tmp_path, monkeypatch):
 
     fig = _fig()
     anim = animation.FuncAnimation(fig, lambda k: [], frames=2)
+    anim._draw_was_started = True          # never drawn on purpose: no warning when collected
     figures.save_animation(anim, "demo", fps="20", directory=tmp_path)
 
 
@@ -168,7 +169,6 @@ CASES = [
 ]
 
 
-@pytest.mark.filterwarnings("ignore:Animation was deleted without rendering")
 @pytest.mark.parametrize("case, error, named", CASES, ids=[c.__name__[5:] for c, _, _ in CASES])
 def test_bad_input_is_named(case, error, named, tmp_path, monkeypatch):
     """The error class, a cpnet_lab error, and a message naming the value, path or variable."""
