@@ -133,11 +133,14 @@ def _unique_nets(counts, step):
 
 @pytest.mark.parametrize("step", [0.1, pytest.param(0.05, marks=pytest.mark.slow)])
 def test_cpt_boxes_never_overlap_nodes_labels_or_each_other(counts, step):
-    """Every distinct network on a grid of (α1, α2): fixed size, boxes clear and inside."""
+    """Every distinct network on a grid of (α1, α2), on the shipped judgments and on the
+    ranking-based reconstruction: fixed size, boxes clear and inside."""
     figure = widgets.new_figure()
-    thresholds = _unique_nets(counts, step)
-    assert len(thresholds) > 10
-    for a1, a2 in thresholds:
+    ranking = learning.EvidenceCounts(dataset.database("ranking"))
+    cases = [(counts, a1, a2) for a1, a2 in _unique_nets(counts, step)]
+    cases += [(ranking, a1, a2) for a1, a2 in _unique_nets(ranking, step)]
+    assert len(cases) > 10
+    for counts, a1, a2 in cases:
         rendering = widgets.render(counts, a1, a2, figure=figure)
         assert rendering.figure.get_size_inches().tolist() == list(widgets.FIGSIZE)
         found = _extents(rendering.figure)

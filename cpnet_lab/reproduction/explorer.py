@@ -136,7 +136,7 @@ def render(counts: EvidenceCounts, alpha1: float, alpha2: float, figure=None, **
     ax = fig.axes[0]
     ax.clear()
     edges = set(learned.structure.edges)
-    g3 = {(p, c): f"{score:.2f}" for p, c, score in learned.structure.candidates
+    g3 = {(p, c): f"{float(score):.2f}" for p, c, score in learned.structure.candidates
           if (p, c) in edges} if len(edges) <= MAX_EDGE_LABELS else None
     draw(net, ax=ax, max_rows=4, edge_labels=g3)
     ax.set_title(f"α1 = {alpha1:.2f}, α2 = {alpha2:.2f}: {structure}, "
