@@ -79,8 +79,13 @@ def test_no_module_over_the_size_limit(path):
 
 @pytest.mark.parametrize("name", cpnet_lab.__all__)
 def test_front_door_names_resolve(name):
-    assert getattr(cpnet_lab, name) is not None
+    value = getattr(cpnet_lab, name)
     assert name in dir(cpnet_lab)
+    if name in cpnet_lab._FRONT_DOOR:
+        stage = cpnet_lab._FRONT_DOOR[name]
+        assert value is getattr(importlib.import_module(f"cpnet_lab.{stage}"), name)
+        home = getattr(value, "__module__", None) or ""
+        assert home.startswith(f"cpnet_lab.{stage}") or not callable(value), (name, home)
 
 
 @pytest.mark.parametrize("stage", cpnet_lab.STAGES)

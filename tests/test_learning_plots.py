@@ -9,11 +9,9 @@ import pytest
 from matplotlib.figure import Figure
 
 from cpnet_lab import learning
-from cpnet_lab import reproduction
 from cpnet_lab.errors import LearningError, PreferenceError
 from cpnet_lab.learning import PreferenceDatabase
 from cpnet_lab.reproduction import compare, dataset
-from cpnet_lab.reproduction import plots as old_path
 
 
 class LP:
@@ -158,8 +156,7 @@ def test_options_table_reports_cycle_errors():
     # A and B depend on each other with the same g3: cycles='error' must raise inside the table
     cyclic = PreferenceDatabase.from_ranking(["00", "11", "01", "10"])
     ok = learning.learn(cyclic, 0.0, 0.0)
-    if not ok.structure.dropped:
-        pytest.skip("this database has no cycle")
+    assert ok.structure.dropped, "the database must contain a cycle for this test"
     table = LP.options_table(cyclic, 0.0, 0.0)
     row = table[(table.option == "cycles") & (table.value == "'error'")].iloc[0]
     assert row["structure"] == "(error)"
@@ -247,15 +244,6 @@ def test_phase_map_with_options_and_lists(db):
     assert not phase.region("Fig. 6").any()
     with pytest.raises(LearningError, match="unknown"):
         LP.phase_map(db, [0.1], [0.1], nonsense=True)
-
-
-def test_old_module_paths_keep_every_name():
-    """Notebook 04, the explorer and the reproduction front door still import from the old paths."""
-    for name in old_path.__all__:
-        assert getattr(old_path, name) is getattr(reproduction, name) is getattr(LP, name), name
-    from cpnet_lab.learning import core
-    for name in core.__all__:
-        assert getattr(core, name) is getattr(learning, name), name
 
 
 def test_option_choices_are_derived_from_the_declaration():

@@ -12,7 +12,7 @@ from cpnet_lab import validation as v
 from cpnet_lab.errors import InputError, LearningError
 from cpnet_lab.rng import make_rng
 
-cpnet = pytest.importorskip("cpnet_lab.cpnet.network", reason="needs the CP-net core (cpnet_lab.cpnet.network)")
+from cpnet_lab import cpnet  # noqa: E402
 
 
 def outcome_dict(net, row):
@@ -63,7 +63,6 @@ def test_consistency_learner_returns_a_cpnet_with_diagnostics():
 
 
 def test_preference_database_round_trip():
-    pytest.importorskip("cpnet_lab.learning.preferences", reason="needs cpnet_lab.learning.preferences")
     comps = v.sample_ranking(v.planted_cpnet(9, 2, seed=0), 10, seed=0)
     db = v.to_preference_database(comps)
     assert len(db) == 45 and tuple(db.attributes) == comps.attributes
@@ -74,13 +73,15 @@ def test_preference_database_round_trip():
 
 
 def test_alg2_runs_through_the_same_interface():
-    pytest.importorskip("cpnet_lab.learning.core", reason="needs Alg. 2 (cpnet_lab.learning.core)")
     table = v.planted_cpnet(9, 2, seed=2)
     train = v.sample_comparisons(table, "ranking", 45, seed=0)
     learned = v.learn("alg2", train)
     assert isinstance(learned, cpnet.CPNet)
-    metrics = v.evaluate(table, learned, v.sample_comparisons(table, "ranking", 100, seed=1))
-    assert 0.0 <= metrics["accuracy"] <= 1.0 and metrics["shd"] >= 0
+    test = v.sample_comparisons(table, "ranking", 100, seed=1)
+    metrics = v.evaluate(table, learned, test)
+    assert metrics["accuracy"] == v.pairwise_accuracy(learned, test)
+    assert metrics["shd"] == v.structural_hamming_distance(table, learned)
+    assert v.evaluate(table, table, test)["shd"] == 0
     with pytest.raises(LearningError):
         v.learn("alg2", train, alpha1=1.5)
     frame = v.learning_curve([10, 45], n_nets=2, learners=("alg2", "consistency"), n_test=45, seed=0)
@@ -88,7 +89,7 @@ def test_alg2_runs_through_the_same_interface():
 
 
 def test_paper_data_reads_the_dataset_module_and_refuses_an_empty_one(monkeypatch):
-    dataset = pytest.importorskip("cpnet_lab.reproduction.dataset", reason="needs cpnet_lab.reproduction.dataset")
+    from cpnet_lab.reproduction import dataset
     monkeypatch.setattr(dataset, "OUTCOMES", ())
     with pytest.raises(InputError, match="no reconstructed data set"):
         v.paper_data()

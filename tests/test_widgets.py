@@ -5,10 +5,10 @@ import matplotlib.pyplot as plt
 import pytest
 
 from cpnet_lab.reproduction import dataset
-from cpnet_lab.learning import core as learning
+from cpnet_lab import learning
 from cpnet_lab.reproduction import explorer as widgets
 from cpnet_lab.errors import LearningError
-from cpnet_lab.reproduction.plots import PHASE_CLASSES
+from cpnet_lab.reproduction.compare import PHASE_CLASSES
 
 
 @pytest.fixture(scope="module")

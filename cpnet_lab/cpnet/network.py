@@ -38,12 +38,11 @@ import networkx as nx
 import numpy as np
 
 from cpnet_lab.cpnet import dominance, display, ordering, tables
-from cpnet_lab.cpnet.ordering import MAX_EXHAUSTIVE_OUTCOMES, MAX_RANKED_OUTCOMES
 from cpnet_lab.cpnet.tables import MAX_CPT_ROWS, format_condition
 from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import CPNetError, CyclicCPNetError
 
-__all__ = ["CPNet", "ERRATA", "MAX_CPT_ROWS", "MAX_RANKED_OUTCOMES", "MAX_EXHAUSTIVE_OUTCOMES"]
+__all__ = ["CPNet", "ERRATA"]
 
 
 class CPNet:
@@ -669,14 +668,6 @@ class CPNet:
 
     def _repr_html_(self):
         return display.summary_html(self)
-
-
-def __getattr__(name):
-    # random_cpnet lives in cpnet_lab.cpnet.random_nets (it builds CPNets); kept reachable here
-    if name == "random_cpnet":
-        from cpnet_lab.cpnet.random_nets import random_cpnet
-        return random_cpnet
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 ERRATA = (

@@ -51,11 +51,10 @@ from cpnet_lab.learning.explain import (
     sweep_steps, rule_comparison, majority_rule_cases, SUM_COLUMNS,
 )
 from cpnet_lab.learning.plots import plot_g3_heatmap, plot_cpnet
-from cpnet_lab.learning import core  # noqa: E402  (old module path, kept importable)
 
 __all__ = [
     'preferences', 'exact', 'options', 'structure', 'definitions', 'counts', 'alg3', 'learner',
-    'explain', 'plots', 'core',
+    'explain', 'plots',
     'PASSING_POINTS', 'PreferenceDatabase', 'as_outcome', 'outcome_string',
     'exact_threshold', 'LearningOptions', 'OPTION_CHOICES', 'resolve_options', 'options_frame',
     'Structure', 'structure_label', 'edge_set',

@@ -17,12 +17,10 @@ from cpnet_lab.reproduction import pipeline
 from cpnet_lab.reproduction.pipeline import (
     Reproduction, reproduce_paper, load_raw_database,
 )
-from cpnet_lab.reproduction import plots
-from cpnet_lab.reproduction.plots import (
-    PHASE_CLASSES, OPTION_CHOICES, structure_class, comparisons_frame, definitions_table,
-    plot_g3_heatmap, plot_cpnet, PhaseMap, phase_map, plot_alpha_phase_map, options_table,
-    alg3_contributions, alg3_steps, flagged_rows, sweep_steps, table2_comparison, plot_table2,
-    rule_comparison,
+from cpnet_lab.reproduction import compare
+from cpnet_lab.reproduction.compare import (
+    PHASE_CLASSES, structure_class, PhaseMap, phase_map, plot_alpha_phase_map, options_table,
+    table2_comparison, plot_table2,
 )
 from cpnet_lab.reproduction import explorer
 from cpnet_lab.reproduction.explorer import (
@@ -33,13 +31,11 @@ from cpnet_lab.reproduction.explorer import (
 
 __all__ = ['published', 'feasibility', 'subject', 'reconstruction', 'search', 'dataset', 'sources',
            'SOURCES', 'RECORDED_SOURCES', 'SIMULATED_SEED', 'RecordedSet', 'recorded_trajectories',
-           'DataSet', 'load_data', 'pipeline', 'plots', 'explorer', 'TABLE1_OUTCOMES', 'TABLE1_PAIRS',
+           'DataSet', 'load_data', 'pipeline', 'compare', 'explorer', 'TABLE1_OUTCOMES', 'TABLE1_PAIRS',
            'FIG4', 'FIG6_PARENTS', 'TABLE2_ROWS', 'PAPER_OPTIMUM', 'OUTCOMES', 'NAMES', 'SCORES',
            'JUDGMENTS', 'ALPHA1', 'ALPHA2', 'SEARCH_SEED', 'SUBJECT', 'database', 'orders_hold',
            'reproduction_window', 'reproduction_distance', 'Window', 'Check', 'check_reproduction',
            'SearchResult', 'search_dataset', 'Subject', 'human_likeness', 'summarise', 'Reproduction',
-           'reproduce_paper', 'load_raw_database', 'PHASE_CLASSES', 'OPTION_CHOICES', 'structure_class',
-           'comparisons_frame', 'definitions_table', 'plot_g3_heatmap', 'plot_cpnet', 'PhaseMap',
-           'phase_map', 'plot_alpha_phase_map', 'options_table', 'alg3_contributions', 'alg3_steps',
-           'flagged_rows', 'sweep_steps', 'table2_comparison', 'plot_table2', 'rule_comparison',
+           'reproduce_paper', 'load_raw_database', 'PHASE_CLASSES', 'structure_class', 'PhaseMap',
+           'phase_map', 'plot_alpha_phase_map', 'options_table', 'table2_comparison', 'plot_table2',
            'Rendering', 'render', 'AlphaExplorer', 'alpha_explorer']

@@ -23,7 +23,6 @@ from cpnet_lab.reproduction import dataset
 
 __all__ = [
     "PHASE_CLASSES",
-    "OPTION_CHOICES",
     "structure_class",
     "PhaseMap",
     "phase_map",

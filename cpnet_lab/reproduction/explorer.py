@@ -1,7 +1,7 @@
 """The alpha explorer: ipywidgets sliders for alpha1 and alpha2 over the learned CP-net.
 
-All computing is done by the pure function :func:`cpnet_lab.learning.core.learn`
-on counts computed once per database (:class:`cpnet_lab.learning.core.EvidenceCounts`);
+All computing is done by the pure function :func:`cpnet_lab.learning.learn`
+on counts computed once per database (:class:`cpnet_lab.learning.EvidenceCounts`);
 this module only wires sliders to it and redraws.  :func:`render` is the
 drawing used on each update, callable without widgets (nbmake exercises it);
 :func:`alpha_explorer` builds the sliders, which also works headless (no front
@@ -23,10 +23,10 @@ from pathlib import Path
 from cpnet_lab import figures, paths
 from cpnet_lab.cpnet.draw import draw
 from cpnet_lab.errors import LearningError
-from cpnet_lab.learning.core import EvidenceCounts, Learned, build_cpnet, learn, table2
+from cpnet_lab.learning import EvidenceCounts, Learned, build_cpnet, learn, table2
 from cpnet_lab.learning.preferences import PreferenceDatabase
 from cpnet_lab.reproduction import dataset
-from cpnet_lab.reproduction.plots import structure_class
+from cpnet_lab.reproduction.compare import structure_class
 
 __all__ = ["Rendering", "render", "new_figure", "export", "AlphaExplorer", "alpha_explorer",
            "FIGSIZE", "EXPORT_DIR", "MAX_EDGE_LABELS"]
@@ -51,14 +51,14 @@ class Rendering:
         to :data:`MAX_EDGE_LABELS` edges); the
         title names the thresholds, the optimum and how the structure relates
         to Fig. 6.
-    learned : cpnet_lab.learning.core.Learned
+    learned : cpnet_lab.learning.Learned
     cpt : pandas.DataFrame
-        Every CPT row (:func:`cpnet_lab.learning.core.table2`: ``Variable``,
+        Every CPT row (:func:`cpnet_lab.learning.table2`: ``Variable``,
         ``Condition``, ``Preference``, ``status``, ``printed``).
     optimum : str
         E.g. ``"000001111"``; ``?`` where a flagged row leaves it open.
     structure : str
-        One of :data:`cpnet_lab.reproduction.plots.PHASE_CLASSES`.
+        One of :data:`cpnet_lab.reproduction.compare.PHASE_CLASSES`.
     alpha1, alpha2 : float
     """
 
@@ -106,7 +106,7 @@ def render(counts: EvidenceCounts, alpha1: float, alpha2: float, figure=None, **
     figure : matplotlib.figure.Figure, optional
         A figure from :func:`new_figure` to redraw in place; a new one when None.
     **options
-        Fields of :class:`cpnet_lab.learning.core.LearningOptions`.
+        Fields of :class:`cpnet_lab.learning.LearningOptions`.
 
     Returns
     -------
@@ -117,11 +117,11 @@ def render(counts: EvidenceCounts, alpha1: float, alpha2: float, figure=None, **
     ------
     LearningError
         Alpha not a real number in [0, 1], an unknown option, or counts that
-        are not :class:`~cpnet_lab.learning.core.EvidenceCounts`.
+        are not :class:`~cpnet_lab.learning.EvidenceCounts`.
 
     Examples
     --------
-    >>> from cpnet_lab.learning.core import EvidenceCounts
+    >>> from cpnet_lab.learning import EvidenceCounts
     >>> r = render(EvidenceCounts(dataset.database()), dataset.ALPHA1, dataset.ALPHA2)
     >>> r.structure, r.optimum, r.figure.get_size_inches().tolist()
     ('Fig. 6', '000001111', [9.0, 5.6])
@@ -311,7 +311,7 @@ def alpha_explorer(db: PreferenceDatabase | None = None, alpha1: float = dataset
     export_dir : pathlib.Path, optional
         Where Export writes; default ``figures/explorer/``.
     **options
-        Fields of :class:`cpnet_lab.learning.core.LearningOptions`.
+        Fields of :class:`cpnet_lab.learning.LearningOptions`.
 
     Returns
     -------

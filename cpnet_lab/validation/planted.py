@@ -64,7 +64,7 @@ def planted_cpnet(n_variables: int = 9, max_parents: int = 2, seed=None, names=N
     names : sequence of str, optional
         Variable names, default ``X1..Xn``.
 
-    Unlike :func:`cpnet_lab.cpnet.network.random_cpnet` (any domain size, CPT rows drawn
+    Unlike :func:`cpnet_lab.cpnet.random_cpnet` (any domain size, CPT rows drawn
     independently, so a drawn parent may not matter), every edge of a planted
     net changes some preference, so edge recovery is well defined.
 

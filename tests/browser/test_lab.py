@@ -132,7 +132,7 @@ def _wait_change(box, before_src, seconds=30):
 
 
 def test_explorer_renders_and_follows_alpha2(pages):
-    from cpnet_lab.learning.core import EvidenceCounts
+    from cpnet_lab.learning import EvidenceCounts
     from cpnet_lab.reproduction import dataset, explorer
 
     page = _page(pages, "04_cpnet_structure_learning.ipynb")
