@@ -297,3 +297,40 @@ def test_majority_rule_cases_finds_a_constructed_case():
     other = [r for r in learned.cpt.rows if r.variable != "P2"]
     assert all(r.counts["sum_g0"] != r.counts["sum_b0"] or r.counts["sum_g1"] != r.counts["sum_b1"]
                for r in other)
+
+
+def test_phase_map_class_table_and_description(db):
+    grid1 = np.array([0.0, dataset.ALPHA1, 0.99])
+    grid2 = np.array([0.0, 0.5, dataset.ALPHA2, 0.99])
+    phase = LP.phase_map(db, grid1, grid2)
+    table = phase.class_table()
+    assert table["grid points"].sum() == phase.classes.size
+    assert list(table["class"]) == [c for c in LP.PHASE_CLASSES if phase.classes.__eq__(LP.PHASE_CLASSES.index(c)).any()]
+    for row in table.itertuples():
+        assert row[2] == int(phase.region(row[1]).sum())
+    text = phase.describe()
+    assert text.startswith(f"Of {phase.classes.size} grid points, Fig. 6 is learned on {int(phase.region().sum())}")
+    below = {LP.PHASE_CLASSES[k] for k in phase.classes[1, :2]}    # (ALPHA1, 0.0), (ALPHA1, 0.5)
+    above = LP.PHASE_CLASSES[phase.classes[1, 3]]
+    assert f"below its α2 band: {', '.join(c for c in LP.PHASE_CLASSES if c in below)}; above it: {above}." in text
+    for absent in set(LP.PHASE_CLASSES) - set(table["class"]):
+        assert absent in text.split("(never: ")[1]
+
+
+def test_phase_map_description_when_the_class_is_absent(db):
+    phase = LP.phase_map(db, [0.99], [0.99])
+    assert phase.describe() == ("Of 1 grid points, no edge is learned on 1 (never: Fig. 6, Fig. 6 + extra edges, "
+                                "part of Fig. 6, other); Fig. 6 is learned nowhere.")
+
+
+def test_options_summary_groups_every_alternative(db):
+    table = LP.options_table(db, dataset.ALPHA1, dataset.ALPHA2)
+    text = LP.options_summary(table)
+    alternatives = table[~table["default"]]
+    assert text.startswith(f"Of {len(alternatives)} alternative readings, ")
+    groups = text.rstrip(".").split(": ", 1)[-1].split("; ")
+    assert len(groups) == 3
+    for row in alternatives.itertuples():
+        label = f"{row.option}={row.value}"
+        k = 0 if row.reproduces else 1 if row.structure == "Fig. 6" else 2
+        assert label in groups[k] and all(label not in g for i, g in enumerate(groups) if i != k)

@@ -5,7 +5,7 @@ import pytest
 
 from cpnet_lab.errors import InputError
 from cpnet_lab.learning import PreferenceDatabase, learn
-from cpnet_lab.reproduction import SUBJECT, human_likeness, recorded_trajectories
+from cpnet_lab.reproduction import SUBJECT, human_likeness, orders_hold, recorded_trajectories
 from cpnet_lab.reproduction.feasibility import check_learned
 from cpnet_lab.rng import make_rng
 from cpnet_lab.validation import robustness
@@ -45,7 +45,25 @@ def test_plot_and_table(small):
 
 
 @pytest.mark.parametrize("kwargs, fragment", [({"n_subjects": 0}, "n_subjects"), ({"n_subjects": True}, "n_subjects"),
-                                              ({"grid_step": 0}, "grid_step"), ({"grid_step": "0.1"}, "grid_step")])
+                                              ({"grid_step": 0}, "grid_step"), ({"grid_step": "0.1"}, "grid_step"),
+                                              ({"noise_scale": 0}, "noise_scale"), ({"noise_scale": "5"}, "noise_scale"),
+                                              ({"noise_scale": True}, "noise_scale"),
+                                              ({"noise_scale": float("nan")}, "noise_scale")])
 def test_bad_input(kwargs, fragment):
     with pytest.raises(InputError, match=fragment):
         robustness.robustness_study(**kwargs)
+
+
+def test_noise_scale_changes_the_subjects(small):
+    assert small.noise_scale == SUBJECT.scale
+    quiet = robustness.robustness_study(6, seed=3, grid_step=0.1, noise_scale=SUBJECT.scale / 4)
+    assert quiet.noise_scale == SUBJECT.scale / 4
+    recorded = recorded_trajectories("auto")
+    codes = list(recorded.patterns)
+    h = np.array([human_likeness(t) for t in recorded.trajectories])
+    first = type(SUBJECT)(SUBJECT.scale / 4).judge(h, make_rng(3), draws=6)
+    i, j = np.triu_indices(10, 1)
+    orders = [orders_hold(PreferenceDatabase([codes[x] for x in np.where(first[s], i, j)],
+                                                        [codes[x] for x in np.where(first[s], j, i)]))
+              for s in range(6)]
+    assert quiet.orders_share == pytest.approx(sum(not o for o in orders) / 6)

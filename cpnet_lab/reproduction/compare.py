@@ -29,6 +29,7 @@ __all__ = [
     "phase_map",
     "plot_alpha_phase_map",
     "options_table",
+    "options_summary",
     "table2_comparison",
     "plot_table2",
 ]
@@ -136,6 +137,72 @@ class PhaseMap:
                          "α2 from": float(self.alpha2[j.min()]), "α2 to": float(self.alpha2[j.max()])})
         return pd.DataFrame(rows).sort_values("grid points", ascending=False,
                                               kind="stable").reset_index(drop=True)
+
+
+    def class_table(self):
+        """Each class of :data:`PHASE_CLASSES` that occurs: grid points and alpha ranges.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``class``, ``grid points``, ``α1 from``, ``α1 to``,
+            ``α2 from``, ``α2 to``, in :data:`PHASE_CLASSES` order; classes
+            that occur nowhere on the grid are left out.
+        """
+        import pandas as pd
+
+        rows = []
+        for name in PHASE_CLASSES:
+            i, j = np.nonzero(self.region(name))
+            if len(i):
+                rows.append({"class": name, "grid points": len(i),
+                             "α1 from": float(self.alpha1[i.min()]), "α1 to": float(self.alpha1[i.max()]),
+                             "α2 from": float(self.alpha2[j.min()]), "α2 to": float(self.alpha2[j.max()])})
+        return pd.DataFrame(rows, columns=["class", "grid points", "α1 from", "α1 to", "α2 from", "α2 to"])
+
+    def describe(self, name: str = PHASE_CLASSES[0]) -> str:
+        """One sentence: which classes occur, and which lie below and above ``name`` in alpha2.
+
+        Below / above are the classes learned, at an alpha1 where ``name``
+        occurs, at a smaller / larger alpha2 than every point of ``name`` at
+        that alpha1.
+
+        Parameters
+        ----------
+        name : str
+            One of :data:`PHASE_CLASSES`, default ``"Fig. 6"``.
+
+        Returns
+        -------
+        str
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> m = PhaseMap(np.array([0.0]), np.array([0.1, 0.5, 0.9]), np.array([[0, 1, 2]]),
+        ...              ["a", "b", "c"], np.array([[4, 0, 3]]), np.array([[9, 8, 0]]))
+        >>> m.describe()
+        'Of 3 grid points, Fig. 6 is learned on 1, no edge on 1, other on 1 (never: Fig. 6 + extra edges, part of Fig. 6); at the α1 where Fig. 6 is learned, below its α2 band: other; above it: no edge.'
+        """
+        table = self.class_table()
+        parts = ", ".join(f"{row['class']} {'is learned ' if k == 0 else ''}on {row['grid points']}"
+                          for k, (_, row) in enumerate(table.iterrows()))
+        never = [c for c in PHASE_CLASSES if c not in set(table["class"])]
+        text = f"Of {self.classes.size} grid points, {parts}" + (f" (never: {', '.join(never)})" if never else "")
+        mask = self.region(name)
+        if not mask.any():
+            return text + f"; {name} is learned nowhere."
+        below, above = set(), set()
+        for i in np.flatnonzero(mask.any(axis=1)):
+            j = np.flatnonzero(mask[i])
+            below.update(self.classes[i, :j.min()].tolist())
+            above.update(self.classes[i, j.max() + 1:].tolist())
+
+        def names(found):
+            return ", ".join(PHASE_CLASSES[k] for k in sorted(found)) or "nothing (grid edge)"
+
+        return (text + f"; at the α1 where {name} is learned, below its α2 band: {names(below)}; "
+                f"above it: {names(above)}.")
 
 
 def phase_map(source, alpha1_grid: Sequence[float], alpha2_grid: Sequence[float],
@@ -254,6 +321,47 @@ def options_table(db: PreferenceDatabase, alpha1: float, alpha2: float):
                            reproduces=check)
             rows.append(row)
     return pd.DataFrame(rows)
+
+
+def options_summary(table) -> str:
+    """One sentence from :func:`options_table`: which alternative readings keep the reproduction.
+
+    Each non-default reading falls in one of three groups: it still
+    ``reproduces`` (Fig. 6, Table 2 and the optimum), it keeps Fig. 6's
+    structure but not Table 2 or the optimum, or it changes (or fails to
+    learn) the structure.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        As returned by :func:`options_table`.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> t = pd.DataFrame({"option": ["a", "a", "b"], "value": ["1", "2", "3"], "default": [True, False, False],
+    ...                   "structure": ["Fig. 6", "Fig. 6", "other"], "reproduces": [True, False, False]})
+    >>> options_summary(t)
+    'Of 2 alternative readings, none still reproduces Fig. 6, Table 2 and the optimum; a=2 keeps Fig. 6 but changes Table 2 or the optimum; b=3 changes the structure.'
+    """
+    alternatives = table[~table["default"].astype(bool)]
+    label = [f"{o}={v}" for o, v in zip(alternatives["option"], alternatives["value"])]
+    keeps = (alternatives["structure"] == PHASE_CLASSES[0]).to_numpy()
+    good = alternatives["reproduces"].astype(bool).to_numpy()
+    groups = [(good, "still reproduces Fig. 6, Table 2 and the optimum",
+               "still reproduce Fig. 6, Table 2 and the optimum"),
+              (keeps & ~good, "keeps Fig. 6 but changes Table 2 or the optimum",
+               "keep Fig. 6 but change Table 2 or the optimum"),
+              (~keeps, "changes the structure", "change the structure")]
+    parts = []
+    for mask, singular, plural in groups:
+        names = [n for n, m in zip(label, mask) if m]
+        parts.append(f"{', '.join(names) or 'none'} {plural if len(names) > 1 else singular}")
+    return f"Of {len(label)} alternative readings, " + "; ".join(parts) + "."
 
 
 def _check(learned: Learned) -> bool:

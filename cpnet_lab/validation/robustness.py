@@ -70,6 +70,8 @@ class RobustnessStudy:
         Fig. 6's structure, Table 2's preferences, the optimum, and all three.
     shipped : tuple of (float, float)
         The data set's recommended (alpha1, alpha2).
+    noise_scale : float
+        The subjects' Bradley-Terry noise scale, mm of human-likeness.
     """
 
     n_subjects: int
@@ -85,6 +87,7 @@ class RobustnessStudy:
     orders_share: float
     consistency: object
     shipped: tuple
+    noise_scale: float
 
     def table(self, alpha1_values=(0.0, 0.2, 0.4), alpha2_values=(0.6, 0.65, 0.7, 0.75, 0.8)):
         """The frequency at a few grid points, as a DataFrame (rows alpha1, columns alpha2)."""
@@ -115,7 +118,8 @@ def _consistency_hits(db: PreferenceDatabase, tolerance: float):
 
 
 def robustness_study(n_subjects: int = 1000, seed: int = 0, grid_step: float = 0.02,
-                     source: str = "auto", tolerances=TOLERANCES) -> RobustnessStudy:
+                     source: str = "auto", tolerances=TOLERANCES,
+                     noise_scale: float | None = None) -> RobustnessStudy:
     """Draw subjects from the data set's model and count how often §4's result is learned.
 
     Parameters
@@ -130,6 +134,10 @@ def robustness_study(n_subjects: int = 1000, seed: int = 0, grid_step: float = 0
         Where the recordings (and so the human-likeness scores) come from.
     tolerances : sequence of float
         Tolerances of the consistency learner.
+    noise_scale : float, optional
+        Noise of the simulated subjects, mm of human-likeness (a positive
+        number); default the data set's subject,
+        ``cpnet_lab.reproduction.SUBJECT.scale``.
 
     Returns
     -------
@@ -137,7 +145,7 @@ def robustness_study(n_subjects: int = 1000, seed: int = 0, grid_step: float = 0
     """
     import pandas as pd
 
-    from cpnet_lab.reproduction import (ALPHA1, ALPHA2, SUBJECT, human_likeness, orders_hold,
+    from cpnet_lab.reproduction import (ALPHA1, ALPHA2, SUBJECT, Subject, human_likeness, orders_hold,
                                         recorded_trajectories, reproduction_window)
     from cpnet_lab.reproduction.feasibility import structure_window, table2_holds
 
@@ -147,10 +155,14 @@ def robustness_study(n_subjects: int = 1000, seed: int = 0, grid_step: float = 0
                          f"got {n_subjects!r}")
     if isinstance(grid_step, bool) or not isinstance(grid_step, (int, float)) or not 0.001 <= grid_step <= 0.5:
         raise InputError(f"grid_step must be a number in [0.001, 0.5], got {grid_step!r}")
+    if noise_scale is not None and (isinstance(noise_scale, bool) or not isinstance(noise_scale, (int, float))
+                                    or not np.isfinite(noise_scale) or noise_scale <= 0):
+        raise InputError(f"noise_scale must be a positive finite number of mm (or None), got {noise_scale!r}")
+    subject = SUBJECT if noise_scale is None else Subject(noise_scale)
     recorded = recorded_trajectories(source)
     codes = list(recorded.patterns)
     h = np.array([human_likeness(t) for t in recorded.trajectories])
-    first = SUBJECT.judge(h, make_rng(seed), draws=n_subjects)
+    first = subject.judge(h, make_rng(seed), draws=n_subjects)
     i, j = np.triu_indices(len(codes), 1)
     grid = np.round(np.arange(0.0, 1.0 + grid_step / 2, grid_step), 6)
     counts = np.zeros((len(grid), len(grid)))
@@ -184,7 +196,7 @@ def robustness_study(n_subjects: int = 1000, seed: int = 0, grid_step: float = 0
     return RobustnessStudy(n_subjects, grid, grid, counts / n_subjects, float(np.mean(areas > 0)),
                            structure_counts / n_subjects, table2_ok / n_subjects, mismatch_sum / n_subjects,
                            mismatches, areas,
-                           orders_ok / n_subjects, consistency, (ALPHA1, ALPHA2))
+                           orders_ok / n_subjects, consistency, (ALPHA1, ALPHA2), float(subject.scale))
 
 
 def _within(grid: np.ndarray, low, high) -> np.ndarray:
