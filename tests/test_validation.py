@@ -380,3 +380,63 @@ def test_intransitive_judgments_are_used_as_given():
     cycle = np.array([[0, 1], [1, 2], [2, 0]])
     loo = v.leave_one_out(outcomes, cycle, ("A", "B", "C"), learners=("consistency",))
     assert loo["n_test"].tolist() == [2, 2, 2] and loo["n_train"].tolist() == [1, 1, 1]
+
+
+def _toy_curves():
+    import pandas as pd
+
+    rows = []
+    for li, learner in enumerate(("alg2", "consistency")):
+        for di, design in enumerate(("ranking", "swap")):
+            for ni, noise in enumerate((0.0, 0.1)):
+                for size in (10, 40, 100):
+                    for net in range(3):
+                        value = ((7 * li + 5 * di + 3 * ni + size + 11 * net) ** 2 % 97) / 97
+                        rows.append({"learner": learner, "design": design, "noise": noise, "size": size,
+                                     "net": net, "precision": value, "recall": 1 - value, "accuracy": value / 2,
+                                     "optimum_hamming": 9 * value, "shd": round(36 * value)})
+    return pd.DataFrame(rows)
+
+
+def test_curve_verdict_ranges_are_the_extreme_cell_means():
+    frame = _toy_curves()
+    verdict = v.curves.curve_verdict(frame, n_variables=7)
+    assert "alg2_vote" not in set(verdict["learner"])          # no such runs: its quantities are left out
+    for row in verdict.itertuples():
+        if row.cells == 0:
+            continue
+        part = frame[frame["learner"] == row.learner]
+        if "swaps" in row.quantity:
+            part = part[part["design"] == "swap"]
+        elif "rankings" in row.quantity:
+            part = part[part["design"] == "ranking"]
+        if "size 100" in row.quantity:
+            part = part[part["size"] == 100]
+        elif "size 40" in row.quantity:                        # the size closest to the paper's 45
+            part = part[part["size"] == 40]
+        metric = {"precision": "precision", "recall": "recall", "accuracy": "accuracy",
+                  "optimum": "optimum_hamming", "SHD": "shd"}
+        column = next(c for word, c in metric.items() if word in row.quantity)
+        means = [part[(part.design == d) & (part.noise == n) & (part["size"] == s)][column].mean()
+                 for d, n, s in set(zip(part.design, part.noise, part["size"]))]
+        assert row.cells == len(means)
+        assert row.low == pytest.approx(min(means)) and row.high == pytest.approx(max(means))
+    reference = verdict.set_index("learner")
+    assert reference.loc["(random optimum)", "low"] == 3.5
+    assert reference.loc["(any)", "high"] == 21
+
+
+@pytest.mark.parametrize("change, fragment", [
+    (lambda f: f.drop(columns="design"), "design"),
+    (lambda f: f.drop(columns="shd"), "shd"),
+    (lambda f: f.iloc[:0], "no rows"),
+])
+def test_curve_verdict_refuses_frames_it_cannot_read(change, fragment):
+    with pytest.raises(InputError, match=fragment):
+        v.curves.curve_verdict(change(_toy_curves()))
+
+
+@pytest.mark.parametrize("n_variables", [0, True, "9"])
+def test_curve_verdict_refuses_bad_variable_counts(n_variables):
+    with pytest.raises(InputError, match="n_variables"):
+        v.curves.curve_verdict(_toy_curves(), n_variables=n_variables)
