@@ -41,6 +41,7 @@ _FRONT_DOOR = {
     "CPNet": "cpnet",
     "reproduce_paper": "reproduction",
     "decode_outcome": "planning",
+    "decode_minimum_jerk": "planning",
     "replay": "planning",
     "HUMAN_ARM": "arm",
     "KR210": "arm",

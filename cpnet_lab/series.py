@@ -14,8 +14,8 @@ from pathlib import Path
 from cpnet_lab import paths
 from cpnet_lab.errors import NotebookError
 
-__all__ = ["PAPER_FIGURES", "RECORDING_FORMATS", "notebook_index", "figure_gallery", "gallery_table",
-           "recording_formats"]
+__all__ = ["PAPER_FIGURES", "RECORDING_FORMATS", "notebook_index", "notebook_stages", "stage_table",
+           "figure_gallery", "gallery_table", "recording_formats"]
 
 #: Exported figure stem -> the paper's figure or table it reproduces (caption as printed).
 PAPER_FIGURES = {
@@ -41,6 +41,8 @@ RECORDING_FORMATS = {
     "xyz_csv": "plain CSV with columns t, x, y, z, already in the paper's Kinect frame",
 }
 
+_PACKAGE_NAME = re.compile(r"\bcpnet_lab\.([A-Za-z_]\w*)")
+_FROM_PACKAGE = re.compile(r"^\s*from\s+cpnet_lab\s+import\s+\(?([^)\n]*)", re.MULTILINE)
 _RUN_TIME = re.compile(r"run\s*time\s*(?:is\s*)?[:\-–]?\s*(.*?\d.*?)(?:\.\s|\.$|$)", re.IGNORECASE)
 
 
@@ -85,6 +87,81 @@ def notebook_index(directory: Path | None = None):
         rows.append({"notebook": path.name, "title": title,
                      "reproduces": paragraph, "run time": match.group(1).strip() if match else ""})
     return pd.DataFrame(rows, columns=["notebook", "title", "reproduces", "run time"])
+
+
+def _stage_of(name: str) -> str | None:
+    import cpnet_lab
+
+    if name in cpnet_lab.STAGES:
+        return name
+    return cpnet_lab._FRONT_DOOR.get(name)
+
+
+def notebook_stages(path: Path) -> list[str]:
+    """The stages one notebook's code uses, in :data:`cpnet_lab.STAGES` order.
+
+    A stage is used when a code cell names ``cpnet_lab.<stage>`` (an import or
+    an attribute), imports it with ``from cpnet_lab import ...``, or calls a
+    front-door name of ``cpnet_lab.__all__`` that the stage defines.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        A notebook file.
+
+    Returns
+    -------
+    list of str
+    """
+    import cpnet_lab
+
+    code = "\n".join(_text(c) for c in _cells(Path(path)) if c.get("cell_type") == "code")
+    names = set(_PACKAGE_NAME.findall(code))
+    for imported in _FROM_PACKAGE.findall(code):
+        names.update(part.split()[0] for part in imported.split(",") if part.strip())
+    used = {_stage_of(name) for name in names}
+    return [stage for stage in cpnet_lab.STAGES if stage in used]
+
+
+def stage_table(directory: Path | None = None):
+    """The package's stages, what each does (its docstring) and the notebooks that use it.
+
+    Parameters
+    ----------
+    directory : pathlib.Path, optional
+        Where the notebooks are; default :func:`cpnet_lab.paths.notebooks_dir`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per stage of :data:`cpnet_lab.STAGES`, in order: ``stage``
+        (the subpackage, ``cpnet_lab.<stage>``), ``what it does`` (the first
+        line of its docstring) and ``notebooks`` (the two-digit numbers of the
+        notebooks whose code uses it, see :func:`notebook_stages`).
+
+    Examples
+    --------
+    >>> table = stage_table()
+    >>> table["stage"].tolist()[:2]
+    ['cpnet_lab.arm', 'cpnet_lab.recordings']
+    """
+    import importlib
+
+    import pandas as pd
+
+    import cpnet_lab
+
+    directory = Path(directory or paths.notebooks_dir())
+    users = {stage: [] for stage in cpnet_lab.STAGES}
+    for path in sorted(directory.glob("[0-9][0-9]_*.ipynb")):
+        for stage in notebook_stages(path):
+            users[stage].append(path.name[:2])
+    rows = []
+    for stage in cpnet_lab.STAGES:
+        doc = (importlib.import_module(f"cpnet_lab.{stage}").__doc__ or "").strip()
+        rows.append({"stage": f"cpnet_lab.{stage}", "what it does": doc.splitlines()[0] if doc else "",
+                     "notebooks": ", ".join(users[stage])})
+    return pd.DataFrame(rows, columns=["stage", "what it does", "notebooks"])
 
 
 def gallery_table(directory: Path | None = None):

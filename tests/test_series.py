@@ -63,3 +63,37 @@ def test_recording_formats_name_real_readers():
 
     for name in table["reader"]:
         assert callable(getattr(recordings, name.split(".")[1]))
+
+
+def _code_notebook(path, *sources):
+    cells = [{"cell_type": "markdown", "metadata": {}, "source": "# T\n\nRun time: 1 s."}]
+    cells += [{"cell_type": "code", "metadata": {}, "outputs": [], "execution_count": None, "source": s}
+              for s in sources]
+    path.write_text(json.dumps({"nbformat": 4, "nbformat_minor": 5, "metadata": {}, "cells": cells}))
+
+
+def test_notebook_stages_reads_imports_attributes_and_the_front_door(tmp_path):
+    _code_notebook(tmp_path / "01_a.ipynb", "from cpnet_lab import (errata, learning as L,\n    figures)",
+                   "import cpnet_lab\nresult = cpnet_lab.reproduce_paper()\nx = cpnet_lab.validation.curves",
+                   "from cpnet_lab.arm.kinematics import forward_kinematics")
+    _code_notebook(tmp_path / "02_b.ipynb", "import cpnet_lab\ncpnet_lab.load_trajectory('x.csv')")
+    (tmp_path / "notes.ipynb").write_text("{}")            # not part of the series
+    assert series.notebook_stages(tmp_path / "01_a.ipynb") == ["arm", "learning", "reproduction", "validation"]
+    assert series.notebook_stages(tmp_path / "02_b.ipynb") == ["recordings"]
+    table = series.stage_table(tmp_path)
+    import cpnet_lab
+
+    assert table["stage"].tolist() == [f"cpnet_lab.{s}" for s in cpnet_lab.STAGES]
+    users = dict(zip(table["stage"], table["notebooks"]))
+    assert users["cpnet_lab.learning"] == "01" and users["cpnet_lab.recordings"] == "02"
+    assert users["cpnet_lab.cpnet"] == ""
+    assert table["what it does"].str.startswith("Stage").all()
+
+
+def test_stage_table_of_the_real_series_covers_every_notebook():
+    index = series.notebook_index()
+    assert index["notebook"].str[:2].tolist() == [f"{k:02d}" for k in range(len(index))]
+    assert "09_robustness_of_the_result.ipynb" in index["notebook"].tolist()
+    table = series.stage_table()
+    used = {n for cell in table["notebooks"] for n in cell.split(", ") if n}
+    assert used == set(index["notebook"].str[:2])
