@@ -53,6 +53,11 @@ def _cells(path: Path) -> list:
         raise NotebookError(f"{path}: not a readable notebook ({exc})") from exc
 
 
+def _notebook_paths(directory: Path | None) -> list[Path]:
+    """The series' notebooks (``NN_*.ipynb``) in ``directory``, default the notebooks folder, in order."""
+    return sorted(Path(directory or paths.notebooks_dir()).glob("[0-9][0-9]_*.ipynb"))
+
+
 def _text(cell) -> str:
     source = cell.get("source", "")
     return "".join(source) if isinstance(source, list) else source
@@ -74,9 +79,8 @@ def notebook_index(directory: Path | None = None):
     """
     import pandas as pd
 
-    directory = Path(directory or paths.notebooks_dir())
     rows = []
-    for path in sorted(directory.glob("[0-9][0-9]_*.ipynb")):
+    for path in _notebook_paths(directory):
         markdown = [_text(c) for c in _cells(path) if c.get("cell_type") == "markdown"]
         if not markdown:
             raise NotebookError(f"{path}: has no Markdown cell")
@@ -151,9 +155,8 @@ def stage_table(directory: Path | None = None):
 
     import cpnet_lab
 
-    directory = Path(directory or paths.notebooks_dir())
     users = {stage: [] for stage in cpnet_lab.STAGES}
-    for path in sorted(directory.glob("[0-9][0-9]_*.ipynb")):
+    for path in _notebook_paths(directory):
         for stage in notebook_stages(path):
             users[stage].append(path.name[:2])
     rows = []
