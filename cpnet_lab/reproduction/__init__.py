@@ -20,7 +20,7 @@ from cpnet_lab.reproduction.pipeline import (
 from cpnet_lab.reproduction import compare
 from cpnet_lab.reproduction.compare import (
     PHASE_CLASSES, structure_class, PhaseMap, phase_map, plot_alpha_phase_map, options_table,
-    table2_comparison, plot_table2,
+    table2_comparison, plot_table2, options_summary,
 )
 from cpnet_lab.reproduction import explorer
 from cpnet_lab.reproduction.explorer import (
@@ -37,5 +37,5 @@ __all__ = ['published', 'feasibility', 'subject', 'reconstruction', 'search', 'd
            'reproduction_window', 'reproduction_distance', 'Window', 'Check', 'check_reproduction',
            'SearchResult', 'search_dataset', 'Subject', 'human_likeness', 'summarise', 'Reproduction',
            'reproduce_paper', 'load_raw_database', 'PHASE_CLASSES', 'structure_class', 'PhaseMap',
-           'phase_map', 'plot_alpha_phase_map', 'options_table', 'table2_comparison', 'plot_table2',
+           'phase_map', 'plot_alpha_phase_map', 'options_table', 'table2_comparison', 'plot_table2', 'options_summary',
            'Rendering', 'render', 'AlphaExplorer', 'alpha_explorer']

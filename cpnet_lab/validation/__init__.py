@@ -21,7 +21,7 @@ from cpnet_lab.validation.metrics import (
     structural_hamming_distance,
 )
 from cpnet_lab.validation.learners import ALG2_DEFAULTS, LEARNERS, learn, learn_consistent_cpnet
-from cpnet_lab.validation.curves import learning_curve, plot_learning_curves
+from cpnet_lab.validation.curves import curve_verdict, learning_curve, plot_learning_curves
 from cpnet_lab.validation.stability import (
     bootstrap_edge_frequencies, leave_one_out, paper_data, plot_edge_stability,
 )
@@ -33,6 +33,6 @@ __all__ = [
     "structural_hamming_distance", "edge_precision_recall", "cpt_agreement", "pairwise_accuracy",
     "optimum_hamming", "evaluate",
     "LEARNERS", "ALG2_DEFAULTS", "learn", "learn_consistent_cpnet",
-    "learning_curve", "plot_learning_curves",
+    "curve_verdict", "learning_curve", "plot_learning_curves",
     "paper_data", "leave_one_out", "bootstrap_edge_frequencies", "plot_edge_stability",
 ]
