@@ -18,6 +18,7 @@ import numpy as np
 
 from cpnet_lab.arm.dh import DHTable, _has_bool, forward_kinematics, geometric_jacobian
 from cpnet_lab.arm.model import build_model
+from cpnet_lab._checks import as_float_array
 from cpnet_lab.errors import JointLimitError, KinematicsError
 from cpnet_lab.rng import make_rng
 
@@ -173,12 +174,7 @@ def _check_q0(q0, lower, upper, nq, name):
         return None
     if _has_bool(q0):
         raise KinematicsError(f"q0 must be {nq} joint angles (rad), not booleans; got {q0!r}")
-    try:
-        q0 = np.array(q0, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise KinematicsError(f"q0 is not numeric ({exc})") from exc
-    if q0.shape != (nq,):
-        raise KinematicsError(f"q0 must have shape ({nq},) for {name!r}, got {q0.shape}")
+    q0 = as_float_array(q0, "q0", shape=(nq,), error=KinematicsError)
     if not np.all(np.isfinite(q0)):
         raise KinematicsError("q0 contains NaN or infinity")
     out = np.flatnonzero((q0 < lower - 1e-12) | (q0 > upper + 1e-12))

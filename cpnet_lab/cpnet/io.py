@@ -134,7 +134,7 @@ def read_json_dict(path) -> dict:
 
     Returns
     -------
-    dict
+    d : dict
         The JSON object, unvalidated (see :meth:`CPNet.from_dict`).
 
     Raises
@@ -414,15 +414,12 @@ def write_xml_dict(d: dict, path, overwrite: bool = False) -> Path:
 
     Parameters
     ----------
-    d : dict
-        The dictionary form.
-    path : str or pathlib.Path
-    overwrite : bool, optional
-        Replace an existing file; by default an existing file is an error.
+    d, path, overwrite
+        As for :func:`write_json_dict`.
 
     Returns
     -------
-    pathlib.Path
+    path : pathlib.Path
 
     Raises
     ------

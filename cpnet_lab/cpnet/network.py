@@ -228,50 +228,30 @@ class CPNet:
     # ------------------------------------------------------------------ files
     @classmethod
     def read_json(cls, path, incomplete=None):
-        """Read a net from a JSON file in the dictionary form (see :func:`cpnet_lab.cpnet.io.read_json_dict`).
+        """Read a net from a JSON file in the dictionary form.
 
-        Parameters
-        ----------
-        path : str or pathlib.Path
-        incomplete : bool, optional
-            Allow missing CPT rows; None takes the file's ``"incomplete"`` flag.
-
-        Returns
-        -------
-        CPNet
-
-        Raises
-        ------
-        DataFileError
-            Missing, unreadable or malformed file or invalid net; the message starts with the path.
+        The file is read by :func:`cpnet_lab.cpnet.io.read_json_dict` and the
+        net built by :func:`cpnet_lab.cpnet.io.net_from_file` (their docs list
+        the :class:`~cpnet_lab.errors.DataFileError` cases).  ``incomplete``
+        allows missing CPT rows; None (default) takes the file's
+        ``"incomplete"`` flag.
         """
         from cpnet_lab.cpnet import io as cpnet_io
         return cpnet_io.net_from_file(cls, cpnet_io.read_json_dict(path), path, incomplete)
 
     def write_json(self, path, overwrite=False):
-        """Write the dictionary form to ``path`` as UTF-8 JSON; return the path (see :mod:`cpnet_lab.cpnet.io`)."""
+        """Write the dictionary form to ``path`` as UTF-8 JSON; return the path (see :func:`cpnet_lab.cpnet.io.write_json_dict`)."""
         from cpnet_lab.cpnet import io as cpnet_io
         return cpnet_io.write_json_dict(self.to_dict(), path, overwrite=overwrite)
 
     @classmethod
     def read_xml(cls, path, incomplete=False):
-        """Read a net from a CRISNER/GenCPnet XML ``PREFERENCE-SPECIFICATION`` (see :mod:`cpnet_lab.cpnet.io`).
+        """Read a net from a CRISNER/GenCPnet XML ``PREFERENCE-SPECIFICATION`` file.
 
-        Parameters
-        ----------
-        path : str or pathlib.Path
-        incomplete : bool, optional
-            Allow missing CPT rows (default False).
-
-        Returns
-        -------
-        CPNet
-
-        Raises
-        ------
-        DataFileError
-            For a missing, malformed, truncated or entity-bearing file, or an
-            invalid net; the message starts with the path.
+        The file is read by :func:`cpnet_lab.cpnet.io.read_xml_dict` and the
+        net built by :func:`cpnet_lab.cpnet.io.net_from_file` (their docs list
+        the :class:`~cpnet_lab.errors.DataFileError` cases).  ``incomplete``
+        allows missing CPT rows (default False).
         """
         from cpnet_lab.cpnet import io as cpnet_io
         return cpnet_io.net_from_file(cls, cpnet_io.read_xml_dict(path), path, incomplete)
@@ -552,10 +532,9 @@ class CPNet:
 
         Examples
         --------
+        >>> wine = [{"if": {"S": s}, "prefer": order} for s, order in (("f", ["w", "r"]), ("v", ["r", "w"]))]
         >>> net = CPNet({"S": ["f", "v"], "W": ["w", "r"]}, {"W": ["S"]},
-        ...             {"S": [{"if": {}, "prefer": ["f", "v"]}],
-        ...              "W": [{"if": {"S": "f"}, "prefer": ["w", "r"]},
-        ...                    {"if": {"S": "v"}, "prefer": ["r", "w"]}]})
+        ...             {"S": [{"if": {}, "prefer": ["f", "v"]}], "W": wine})
         >>> net.dominates({"S": "f", "W": "r"}, {"S": "v", "W": "w"})
         True
         >>> net.dominates(("v", "w"), ("f", "r"))

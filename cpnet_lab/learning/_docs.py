@@ -45,6 +45,19 @@ PARAMETERS = {
 %(condition)s
 %(value)s
 %(reading)s""",
+    "pair_args": """%(db)s
+%(attribute)s
+%(pair)s
+%(reading)s""",
+    "learn_db": """%(db)s
+%(alphas)s
+%(options)s""",
+    "learn_source": """%(source)s
+%(alphas)s
+%(options)s""",
+    "grid_args": """%(source)s
+%(grids)s
+%(options)s""",
     "learned": """learned : Learned
     The result of :func:`cpnet_lab.learning.learn`.""",
 }

@@ -183,13 +183,12 @@ def learn_structure(source, alpha1, alpha2, options: LearningOptions | None = No
 
     Parameters
     ----------
-    %(source)s
-    %(alphas)s
-    %(options)s
+    %(learn_source)s
 
     Returns
     -------
-    Structure
+    structure : Structure
+        The candidate and drawn edges, the g-scores and the dropped cycles.
 
     Examples
     --------
@@ -231,9 +230,7 @@ def alpha_phase_map(source, alpha1_grid: Sequence, alpha2_grid: Sequence,
 
     Parameters
     ----------
-    %(source)s
-    %(grids)s
-    %(options)s
+    %(grid_args)s
 
     Returns
     -------
@@ -287,22 +284,12 @@ def alpha_phase_map(source, alpha1_grid: Sequence, alpha2_grid: Sequence,
     return codes, labels
 
 
-@fill_doc
 def alpha_phase_map_loop(source, alpha1_grid: Sequence, alpha2_grid: Sequence,
                          options: LearningOptions | None = None, **overrides):
     """:func:`alpha_phase_map` by one :func:`learn_structure` call per grid point (the oracle).
 
-    Parameters
-    ----------
-    %(source)s
-    %(grids)s
-    %(options)s
-
-    Returns
-    -------
-    codes : numpy.ndarray of int, shape (len(alpha1_grid), len(alpha2_grid))
-    labels : list of str
-        As for :func:`alpha_phase_map`.
+    Takes the same parameters and returns the same ``(codes, labels)`` as
+    :func:`alpha_phase_map`; the tests check the two against each other.
     """
     opts, counts, a1, a2, codes = _grid(source, alpha1_grid, alpha2_grid, options, overrides)
     labels: list[str] = []

@@ -84,14 +84,11 @@ def value_pair_subset(db: PreferenceDatabase, attribute: str, pair=(0, 1),
 
     Parameters
     ----------
-    %(db)s
-    %(attribute)s
-    %(pair)s
-    %(reading)s
+    %(pair_args)s
 
     Returns
     -------
-    list of int
+    rows : list of int
         Row indices into ``db``.
     """
     m = db.index_of(attribute)
@@ -106,14 +103,11 @@ def unconditional_evidence(db: PreferenceDatabase, attribute: str, pair=(0, 1),
 
     Parameters
     ----------
-    %(db)s
-    %(attribute)s
-    %(pair)s
-    %(reading)s
+    %(pair_args)s
 
     Returns
     -------
-    fractions.Fraction
+    evidence : fractions.Fraction
         In [0, 1].
     """
     return Fraction(len(value_pair_subset(db, attribute, pair, reading)), len(db))
@@ -130,8 +124,9 @@ def conditional_subset(db: PreferenceDatabase, attribute: str, pair, condition: 
 
     Returns
     -------
-    list of int
-        Row indices into ``db``.
+    rows : list of int
+        Indices into ``db``, the rows of :func:`value_pair_subset` whose two
+        sides both have ``condition = value``.
     """
     n = db.index_of(condition)
     return [k for k in value_pair_subset(db, attribute, pair, reading)
@@ -149,7 +144,7 @@ def conditional_evidence(db: PreferenceDatabase, attribute: str, pair, condition
 
     Returns
     -------
-    fractions.Fraction or None
+    evidence : fractions.Fraction or None
         In [0, 1]; None when the union is empty.
     """
     union = sum(len(conditional_subset(db, attribute, pair, condition, v, reading))
@@ -171,7 +166,7 @@ def g1(db: PreferenceDatabase, attribute: str, pair, condition: str, value: int,
 
     Returns
     -------
-    fractions.Fraction or None
+    g1 : fractions.Fraction or None
         In [1/2, 1]; None when the subset is empty.
     """
     subset = conditional_subset(db, attribute, pair, condition, value, reading)
@@ -183,8 +178,8 @@ def g1(db: PreferenceDatabase, attribute: str, pair, condition: str, value: int,
 
 
 @fill_doc
-def g2(db: PreferenceDatabase, attribute: str, pair, condition: str, alpha2,
-       reading: str = "unordered", strict: bool = True) -> Fraction | None:
+def g2(db: PreferenceDatabase, attribute: str, pair, condition: str,
+       alpha2, reading: str = "unordered", strict: bool = True) -> Fraction | None:
     """Alg. 2's ``g2``: the largest ``g1`` over the factors (Definition 5).
 
     Parameters
@@ -200,7 +195,7 @@ def g2(db: PreferenceDatabase, attribute: str, pair, condition: str, alpha2,
 
     Returns
     -------
-    fractions.Fraction or None
+    g2 : fractions.Fraction or None
         None when no value of ``condition`` is a factor with a comparison.
     """
     alpha2 = exact_threshold("alpha2", alpha2)
@@ -227,7 +222,7 @@ def g3(db: PreferenceDatabase, attribute: str, condition: str, alpha1, alpha2,
 
     Returns
     -------
-    fractions.Fraction or None
+    g3 : fractions.Fraction or None
         None when no value pair is comparable with a factor.
 
     Examples
@@ -251,13 +246,11 @@ def learn_structure_loop(db: PreferenceDatabase, alpha1, alpha2,
 
     Parameters
     ----------
-    %(db)s
-    %(alphas)s
-    %(options)s
+    %(learn_db)s
 
     Returns
     -------
-    Structure
+    structure : Structure
         The same as :func:`cpnet_lab.learning.learn_structure`, which the
         tests check against this function.
     """

@@ -221,7 +221,7 @@ def alg3_steps(learned: Learned):
 
     Returns
     -------
-    pandas.DataFrame
+    steps : pandas.DataFrame
         Literal rule: columns ``Variable``, ``Condition``, ``Sum(Pi=0|T_g)``,
         ``Sum(Pi=1|T_b)``, ``0 ≻ 1 test``, ``Sum(Pi=1|T_g)``, ``Sum(Pi=0|T_b)``,
         ``1 ≻ 0 test``, ``status``, ``Preference`` and ``printed`` (on the
@@ -257,7 +257,7 @@ def flagged_rows(learned: Learned):
 
     Returns
     -------
-    pandas.DataFrame
+    flagged : pandas.DataFrame
         Columns ``Variable``, ``Condition``, ``status`` and the rule's counts
         (``sum_g0, sum_g1, sum_b0, sum_b1`` or ``wins0, wins1``); empty (with
         the first three columns) when every row is decided.
@@ -279,7 +279,7 @@ def sweep_steps(learned: Learned):
 
     Returns
     -------
-    pandas.DataFrame
+    sweep : pandas.DataFrame
         Columns ``step``, ``Variable``, ``parents' values`` (as chosen in the
         earlier steps), ``CPT row status``, ``value`` (None where the row
         needed is flagged) and ``outcome so far`` (``·`` = not yet chosen,

@@ -66,13 +66,12 @@ def learn(source, alpha1, alpha2, options: LearningOptions | None = None,
 
     Parameters
     ----------
-    %(source)s
-    %(alphas)s
-    %(options)s
+    %(learn_source)s
 
     Returns
     -------
-    Learned
+    learned : Learned
+        The structure, the CPT rows and the optimum of the forward sweep.
 
     Raises
     ------
@@ -122,13 +121,11 @@ def learn_cpnet(db: PreferenceDatabase, alpha1, alpha2,
 
     Parameters
     ----------
-    %(db)s
-    %(alphas)s
-    %(options)s
+    %(learn_db)s
 
     Returns
     -------
-    cpnet_lab.cpnet.network.CPNet
+    net : cpnet_lab.cpnet.network.CPNet
         With ``net.diagnostics`` the :class:`Learned` result (g3 matrix,
         comparable attributes, factors, dropped edges, CPT evidence and flags).
 
@@ -163,7 +160,7 @@ def table2(learned: Learned):
 
     Returns
     -------
-    pandas.DataFrame
+    table : pandas.DataFrame
         Columns ``Variable``, ``Condition`` (``"/"`` for a root, else
         ``"P7 = 1 ∧ P8 = 1"``), ``Preference`` (``"P7 = 1 ≻ P7 = 0"``, or the
         flag in brackets), ``status``, ``printed`` (the row whose parent values

@@ -15,6 +15,7 @@ from typing import Sequence
 
 import numpy as np
 
+from cpnet_lab._checks import as_float_array
 from cpnet_lab.errors import EncodingError, PlanningError
 from cpnet_lab.errata import Erratum
 from cpnet_lab.planning.metrics import DEFAULT_DURATION, DEFAULT_RATE, SmoothPath, smooth_path
@@ -49,10 +50,7 @@ def check_outcome(outcome, name: str = "outcome") -> np.ndarray:
     raw = np.asarray(outcome, dtype=object) if not isinstance(outcome, np.ndarray) else outcome
     if raw.dtype == bool or any(isinstance(v, (bool, np.bool_, str)) for v in np.ravel(raw).tolist()):
         raise PlanningError(f"{name} must be 0/1 integers (P1..P9), not booleans or strings: {outcome!r}")
-    try:
-        array = np.array(outcome, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise PlanningError(f"{name} is not numeric: {outcome!r}") from exc
+    array = as_float_array(outcome, name, error=PlanningError)
     if array.shape != (N_BITS,):
         raise PlanningError(f"{name} must have {N_BITS} values (P1..P9), got shape {array.shape}: "
                             f"{np.asarray(outcome).tolist()}")

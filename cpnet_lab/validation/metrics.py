@@ -55,8 +55,8 @@ def edge_precision_recall(true, learned) -> tuple[float, float]:
 
     Parameters
     ----------
-    true, learned
-        As for :func:`evaluate`.
+    true, learned : TableNet, CPNet or dict
+        The planted and the learned net (as for :func:`evaluate`); their edge sets are compared.
 
     Returns
     -------
@@ -80,12 +80,12 @@ def cpt_agreement(true, learned) -> float:
 
     Parameters
     ----------
-    true, learned
-        As for :func:`evaluate`.
+    true, learned : TableNet, CPNet or dict
+        The planted and the learned net (as for :func:`evaluate`); their CPTs are compared.
 
     Returns
     -------
-    float
+    agreement : float
         In [0, 1].
     """
     truth, guess = _pair(true, learned)
@@ -141,12 +141,12 @@ def optimum_hamming(true, learned) -> int:
 
     Parameters
     ----------
-    true, learned
-        As for :func:`evaluate`.
+    true, learned : TableNet, CPNet or dict
+        The planted and the learned net (as for :func:`evaluate`); their optima are compared.
 
     Returns
     -------
-    int
+    distance : int
         In [0, n_variables].
     """
     truth, guess = _pair(true, learned)
