@@ -212,6 +212,20 @@ class PreferenceDatabase:
         Read-only 0/1 arrays.
     attributes : tuple of str
     labels : tuple of (str, str) or None
+
+    Examples
+    --------
+    A ranking, best first, gives every pair it implies:
+
+    >>> db = PreferenceDatabase.from_ranking(["110", "011", "000"])
+    >>> db
+    PreferenceDatabase(3 pairs over 3 attributes P1..P3)
+    >>> db.pairs()
+    [('110', '011'), ('110', '000'), ('011', '000')]
+    >>> PreferenceDatabase(["10"], ["10"])
+    Traceback (most recent call last):
+    ...
+    cpnet_lab.errors.PreferenceError: pair 0: outcome 10 is compared with itself
     """
 
     def __init__(self, better, worse, attributes: Sequence[str] | None = None,

@@ -115,6 +115,14 @@ def reproduce_paper(alpha1: float = reconstruction.ALPHA1, alpha2: float = recon
     Returns
     -------
     Reproduction
+
+    Examples
+    --------
+    >>> result = reproduce_paper(source="dataset")
+    >>> result.optimum, len(result.database), result.alpha1, result.alpha2
+    ('000001111', 45, 0.27, 0.71)
+    >>> result.cpnet
+    <CPNet: 9 variables, 8 edges, acyclic, 8 missing rows>
     """
     alpha1, alpha2 = _alpha("alpha1", alpha1), _alpha("alpha2", alpha2)
     if not isinstance(source, str) or source not in SOURCES:

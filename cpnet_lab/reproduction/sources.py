@@ -223,6 +223,12 @@ def load_data(source: str = "auto", directory=None, seed: int = SIMULATED_SEED, 
     Returns
     -------
     DataSet
+
+    Examples
+    --------
+    >>> data = load_data("dataset")
+    >>> data.source, data.names[0], data.outcomes["T4"], len(data.database)
+    ('dataset', 'T4', '000001111', 45)
     """
     from cpnet_lab.reproduction import reconstruction
 
@@ -342,6 +348,16 @@ def recorded_trajectories(source: str = "auto", directory=None, seed: int = SIMU
         ``source="raw"`` and the scores file or a listed recording is missing,
         a row is malformed (:func:`read_scores`), or a recording fails the §2.3
         chain (the message names the file).
+
+    Examples
+    --------
+    >>> recorded = recorded_trajectories("raw")
+    >>> recorded.trajectories.shape, recorded.patterns[0], recorded.patterns_match
+    ((10, 11, 3), '000001111', True)
+    >>> recorded_trajectories("dataset")
+    Traceback (most recent call last):
+    ...
+    cpnet_lab.errors.PlanningError: source must be one of ('auto', 'raw', 'simulated'), got 'dataset'
     """
     from cpnet_lab.recordings import preprocessing
     from cpnet_lab.recordings import readers as recording

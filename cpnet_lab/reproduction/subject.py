@@ -100,6 +100,15 @@ def human_likeness(trajectory) -> float:
     float
         ``-sqrt(mean_i |p_i - s(i/10) p_10|^2)`` over i = 1..9, in mm (0 for the
         minimum-jerk reach itself; more negative is less human-like).
+
+    Examples
+    --------
+    >>> reach = minimum_jerk_points([0.3, 0.0, 0.2])
+    >>> human_likeness(reach) == 0
+    True
+    >>> reach[1:10, 2] += 0.01                     # every passing point 1 cm higher
+    >>> round(human_likeness(reach), 6)
+    -10.0
     """
     points = np.asarray(trajectory, dtype=float)
     if points.shape != (11, 3) or not np.all(np.isfinite(points)):
@@ -139,6 +148,18 @@ class Subject:
     scale : float
         Noise, mm of human-likeness: a difference of ``scale`` is judged the
         human-like way with probability ``1 / (1 + e^-1)`` = 0.73.
+
+    Examples
+    --------
+    >>> subject = Subject(scale=5.0)
+    >>> round(float(subject.probability(-10.0, -15.0)), 3)
+    0.731
+    >>> subject.judge([0.0, -3.0, -8.0], rng=0).tolist()     # pairs (0, 1), (0, 2), (1, 2)
+    [True, True, True]
+    >>> Subject(scale=0)
+    Traceback (most recent call last):
+    ...
+    cpnet_lab.errors.InputError: Subject scale must be a positive finite number of mm, got 0
     """
 
     scale: float
