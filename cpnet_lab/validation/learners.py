@@ -98,6 +98,17 @@ def learn_consistent_cpnet(comparisons: Comparisons, max_parents: int = 2, toler
     LearningError
         For a bad ``max_parents`` or ``tolerance``, or data that is not
         :class:`Comparisons`.
+
+    Examples
+    --------
+    The ranking ``11 > 10 > 00 > 01`` says: prefer ``P1 = 1``, and ``P2`` as ``P1``:
+
+    >>> from cpnet_lab.learning import PreferenceDatabase
+    >>> from cpnet_lab.validation import comparisons_from_database
+    >>> db = PreferenceDatabase.from_ranking(["11", "10", "00", "01"])
+    >>> net = learn_consistent_cpnet(comparisons_from_database(db), max_parents=1)
+    >>> net, net.parents["P2"], net.diagnostics["consistent"]
+    (<CPNet: 2 variables, 1 edge, acyclic>, ('P1',), True)
     """
     if not isinstance(comparisons, Comparisons):
         raise LearningError(f"learn_consistent_cpnet needs Comparisons, got {type(comparisons).__name__}")

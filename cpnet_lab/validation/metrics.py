@@ -42,6 +42,14 @@ def structural_hamming_distance(true, learned) -> int:
     int
         Number of unordered variable pairs whose edge status differs (missing,
         extra or reversed edge; a reversal counts once).
+
+    Examples
+    --------
+    >>> from cpnet_lab.validation import TableNet
+    >>> truth = TableNet(("A", "B"), ((), (0,)), ((1,), (0, 1)))          # A -> B
+    >>> reversed_ = TableNet(("A", "B"), ((1,), ()), ((1, 0), (1,)))      # B -> A
+    >>> structural_hamming_distance(truth, reversed_), structural_hamming_distance(truth, truth)
+    (1, 0)
     """
     truth, guess = _pair(true, learned)
     a, b = truth.edges(), guess.edges()
@@ -119,6 +127,15 @@ def pairwise_accuracy(net, comparisons: Comparisons) -> float:
     ------
     InputError
         If the net and the comparisons are over different attributes.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from cpnet_lab.validation import Comparisons, TableNet
+    >>> net = TableNet(("A", "B"), ((), (0,)), ((1,), (0, 1)))     # prefer A = 1, B copies A
+    >>> held_out = Comparisons(np.array([[1, 1], [0, 0]]), np.array([[0, 1], [1, 1]]), ("A", "B"))
+    >>> pairwise_accuracy(net, held_out)                          # 11 > 01 right, 00 > 11 wrong
+    0.5
     """
     if not isinstance(comparisons, Comparisons):
         comparisons = comparisons_from_database(comparisons)

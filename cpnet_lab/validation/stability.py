@@ -129,16 +129,12 @@ def leave_one_out(outcomes, judgments, attributes, learners=("alg2", "consistenc
     Examples
     --------
     >>> import numpy as np
-    >>> from cpnet_lab.validation import leave_one_out, bootstrap_edge_frequencies
+    >>> from cpnet_lab.validation import leave_one_out
     >>> outcomes = np.array([[1, 1, 0], [1, 0, 0], [0, 1, 1], [0, 0, 1]])
     >>> scores = [4.0, 3.0, 2.0, 1.0]
     >>> loo = leave_one_out(outcomes, scores, ("A", "B", "C"), learners=("consistency",))
-    >>> list(loo["left_out"]), bool(loo["accuracy"].between(0, 1).all())
-    (['T1', 'T2', 'T3', 'T4'], True)
-    >>> freq = bootstrap_edge_frequencies(outcomes, scores, ("A", "B", "C"), learner="consistency",
-    ...                                   n_resamples=5, seed=0)
-    >>> freq.shape, freq.attrs["n_used"] <= 5
-    ((3, 3), True)
+    >>> list(loo["left_out"]), loo["accuracy"].tolist()
+    (['T1', 'T2', 'T3', 'T4'], [1.0, 1.0, 1.0, 1.0])
     """
     import pandas as pd
 
@@ -188,6 +184,19 @@ def bootstrap_edge_frequencies(outcomes, judgments, attributes, learner: str = "
         Shape (n, n): entry ``[parent, child]`` is the fraction of usable
         resamples whose learned net has the edge ``parent -> child``;
         ``frame.attrs["n_used"]`` counts the usable resamples.
+
+    Examples
+    --------
+    Four reaches ranked so that ``B`` copies ``A`` (``11 > 10 > 00 > 01``);
+    a resample shows the dependency only when it keeps the telling pairs:
+
+    >>> import numpy as np
+    >>> outcomes = np.array([[1, 1], [1, 0], [0, 0], [0, 1]])
+    >>> freq = bootstrap_edge_frequencies(outcomes, [4.0, 3.0, 2.0, 1.0], ("A", "B"),
+    ...                                   learner="consistency", n_resamples=20, seed=0,
+    ...                                   learner_options={"max_parents": 1})
+    >>> freq.values.tolist(), freq.attrs["n_used"]          # rows: parent, columns: child
+    ([[0.0, 0.15], [0.0, 0.0]], 20)
     """
     import pandas as pd
 
