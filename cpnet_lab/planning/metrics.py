@@ -223,6 +223,16 @@ def smooth_path(points, duration: float = DEFAULT_DURATION, rate: float = DEFAUL
     ------
     PlanningError
         Bad points (shape, NaN), a non-positive duration or rate, an unknown timing.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> knots = np.linspace(0.0, 1.0, 11)[:, None] * [0.3, 0.0, 0.2]     # a straight reach, m
+    >>> path = smooth_path(knots, duration=1.0, rate=100.0)
+    >>> path.position.shape, bool(np.allclose(path.position[::10], knots))
+    ((101, 3), True)
+    >>> path.velocity[0].tolist(), path.velocity[-1].tolist()           # at rest at both ends
+    ([0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
     """
     points = _check_points(points)
     _check_duration_rate(duration, rate)
@@ -404,6 +414,13 @@ def path_metrics(path: SmoothPath, arm: DHTable | None = HUMAN_ARM, arm_rate: fl
         ``joint_travel`` (rad, Σ_j ∫|dq_j/dt| dt of the arm following the
         wrist path) and ``arm_reachable`` (fraction of subsampled waypoints the
         arm IK reached within 1e-6 m).
+
+    Examples
+    --------
+    >>> reach = minimum_jerk([0.0, 0.0, 0.0], [0.3, 0.0, 0.2], duration=1.0, rate=100.0)
+    >>> m = path_metrics(reach, arm=None)
+    >>> round(m["straightness"], 6), round(m["peak_to_mean_speed"], 3), m["speed_peaks"]
+    (1.0, 1.875, 1)
     """
     if not isinstance(path, SmoothPath):
         raise PlanningError(f"path_metrics needs a SmoothPath, got {type(path).__name__}")
@@ -458,6 +475,17 @@ def metrics_table(paths: Mapping[str, SmoothPath], arm: DHTable | None = HUMAN_A
     -------
     pandas.DataFrame
         Indexed by ``trajectory``; columns as the keys of :func:`path_metrics`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> target = np.array([0.3, 0.0, 0.2])
+    >>> paths = {"minimum jerk": minimum_jerk(np.zeros(3), target, duration=1.0, rate=100.0),
+    ...          "constant speed": smooth_path(np.linspace(0, 1, 11)[:, None] * target,
+    ...                                        duration=1.0, rate=100.0)}
+    >>> table = metrics_table(paths, arm=None)
+    >>> table["dimensionless_jerk"].round(1).to_dict()
+    {'minimum jerk': 19.0, 'constant speed': 274.6}
     """
     import pandas as pd
 

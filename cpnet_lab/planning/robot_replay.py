@@ -89,6 +89,17 @@ def map_to_robot(path: SmoothPath, dh_table: DHTable = KR210, scale: float = DEF
     Returns
     -------
     RobotPath
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from cpnet_lab.planning import minimum_jerk
+    >>> reach = minimum_jerk([0.0, 0.0, 0.0], [0.3, 0.0, 0.2], duration=1.0, rate=100.0)
+    >>> robot = map_to_robot(reach, scale=2.0)                 # the KR210 by default
+    >>> robot.poses.shape, round(float(np.linalg.norm(robot.positions[-1] - robot.positions[0])), 4)
+    ((101, 4, 4), 0.7211)
+    >>> bool(np.allclose(robot.poses[:, :3, :3], robot.poses[0, :3, :3]))   # orientation held
+    True
     """
     if anchor not in ("centre", "start"):
         raise PlanningError(f"anchor must be 'centre' or 'start', got {anchor!r}")

@@ -230,6 +230,15 @@ def plan_study(optimum, recorded: RecordedSet, k: int = 3, *, rule: str = "rank_
     ------
     PlanningError
         Bad outcome, empty or malformed set, bad ``k``.
+
+    Examples
+    --------
+    >>> from cpnet_lab.reproduction import recorded_trajectories
+    >>> study = plan_study("000001111", recorded_trajectories("raw"), rate=100.0)
+    >>> study.smoothest.status, study.best_name, study.knn_neighbours
+    ('optimal', 'T4', ('T2', 'T7', 'T5'))
+    >>> list(study.paths)[-4:]
+    ['optimum', 'rank-weighted', 'knn', 'minimum jerk']
     """
     if not isinstance(recorded, RecordedSet):
         raise PlanningError(f"plan_study needs a RecordedSet (recorded_trajectories()), got "
