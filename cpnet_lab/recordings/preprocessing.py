@@ -216,6 +216,15 @@ def process_recording(path, *, format: str = "auto", reader_options: dict | None
         An unknown keyword (the message lists the allowed ones) or bad option value.
     RecordingError
         See :func:`process_frame` and the readers.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import cpnet_lab
+    >>> path = Path(cpnet_lab.__file__).parents[1] / "tests/data/recordings/reach_xyz.csv"
+    >>> reach = process_recording(path)
+    >>> reach.segment.start, reach.segment.end, reach.d0.tolist(), reach.trajectory.shape
+    (17, 58, [-0.2, -0.1, 2.5], (11, 3))
     """
     _check_chain_options(path, options)
     if reader_options is not None and not isinstance(reader_options, dict):

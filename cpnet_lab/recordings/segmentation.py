@@ -177,6 +177,22 @@ def segment_reach(frames: pd.DataFrame, speed_threshold: float = 0.05, speed_fra
         A threshold that is not a finite real number in range (strings and bools are refused).
     RecordingError
         If no sustained motion is found (with a hint about units when the wrist hardly moves).
+
+    Examples
+    --------
+    A 30 cm minimum-jerk reach from t = 1 s to t = 2 s, at 30 frames/s:
+
+    >>> import numpy as np, pandas as pd
+    >>> t = np.arange(90) / 30
+    >>> s = np.clip(t - 1.0, 0, 1)
+    >>> frames = pd.DataFrame({"t": t, "x": 0.0, "y": 0.3 * (10 * s**3 - 15 * s**4 + 6 * s**5),
+    ...                        "z": 2.5, "tracked": True})
+    >>> segment = segment_reach(frames)
+    >>> segment.start, segment.end, round(segment.peak_speed, 2)
+    (30, 60, 0.47)
+    >>> half = segment_reach(frames, speed_fraction=0.5)       # only the fast middle
+    >>> half.start_time, half.end_time
+    (1.2, 1.8)
     """
     source = _source(frames)
     speed_threshold = as_finite(speed_threshold, f"{source}: speed_threshold (m/s)", minimum=0)
