@@ -489,6 +489,20 @@ def geometric_jacobian(dh_table: DHTable, q) -> np.ndarray:
     Returns
     -------
     numpy.ndarray, shape (6, nq) or (N, 6, nq)
+
+    Examples
+    --------
+    The linear rows are the derivative of the end-effector position:
+
+    >>> import numpy as np
+    >>> from cpnet_lab.arm import KR210
+    >>> q = np.array([0.1, 0.2, -0.3, 0.4, 0.5, -0.6])
+    >>> jac = geometric_jacobian(KR210, q)
+    >>> step = 1e-6 * np.eye(6)
+    >>> numeric = (forward_kinematics(KR210, q + step).position
+    ...            - forward_kinematics(KR210, q - step).position).T / 2e-6
+    >>> jac.shape, bool(np.abs(jac[:3] - numeric).max() < 1e-8)
+    ((6, 6), True)
     """
     fk = forward_kinematics(dh_table, q)
     z = fk.joint_frames[..., :3, 2]            # (..., nq, 3)
@@ -513,6 +527,19 @@ def manipulability(dh_table: DHTable, q, part: str = "position") -> np.ndarray:
     Returns
     -------
     float or numpy.ndarray, shape (N,)
+
+    Examples
+    --------
+    At ``q = 0`` the KR210's wrist axes 4 and 6 line up (a wrist
+    singularity): the position part is still well conditioned, the full
+    Jacobian is not.
+
+    >>> import numpy as np
+    >>> from cpnet_lab.arm import KR210
+    >>> round(manipulability(KR210, np.zeros(6)), 3), round(manipulability(KR210, np.zeros(6), "full"), 6)
+    (4.915, 0.0)
+    >>> manipulability(KR210, [[0, 0, 0, 0, 0.5, 0]], "full").round(3).tolist()
+    [1.663]
     """
     if part not in ("position", "full"):
         raise KinematicsError(f"manipulability part must be 'position' or 'full', got {part!r}")

@@ -450,6 +450,16 @@ def solve_ik_numpy(dh_table: DHTable, targets, q0=None, *, max_iterations: int =
     independent check of :func:`solve_ik` (no Pinocchio involved).
     Parameters and result as :func:`solve_ik`, with a D–H table instead of a
     model; the frame is the table's end effector.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from cpnet_lab.arm import KR210, forward_kinematics
+    >>> q = np.array([[0.1, 0.2, -0.3, 0.4, 0.5, -0.6], [0.12, 0.21, -0.31, 0.41, 0.52, -0.6]])
+    >>> targets = forward_kinematics(KR210, q).position                  # position-only IK
+    >>> result = solve_ik_numpy(KR210, targets, q0=q[0] + 0.01)
+    >>> result.q.shape, result.all_converged, bool(result.position_error.max() <= 1e-9)
+    ((2, 6), True, True)
     """
     if not isinstance(dh_table, DHTable):
         raise KinematicsError(f"solve_ik_numpy needs a DHTable, got {type(dh_table).__name__}")
