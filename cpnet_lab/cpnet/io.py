@@ -141,6 +141,22 @@ def read_json_dict(path) -> dict:
     ------
     DataFileError
         Missing, empty, non-UTF-8 or malformed file, or a top level that is not an object.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import cpnet_lab
+    >>> d = read_json_dict(Path(cpnet_lab.__file__).parents[1] / "tests/data/cpnet/dinner.json")
+    >>> sorted(d), d["parents"]
+    (['cpt', 'domains', 'name', 'parents'], {'S': [], 'W': ['S']})
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     listing = Path(tmp) / "list.json"
+    ...     _ = listing.write_text("[1, 2]")
+    ...     read_json_dict(listing)
+    Traceback (most recent call last):
+    ...
+    cpnet_lab.errors.DataFileError: ...list.json: the top level must be a JSON object, got list
     """
     path = _path(path)
     text = _read_text(path)
