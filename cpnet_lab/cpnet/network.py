@@ -240,7 +240,10 @@ class CPNet:
         return cpnet_io.net_from_file(cls, cpnet_io.read_json_dict(path), path, incomplete)
 
     def write_json(self, path, overwrite=False):
-        """Write the dictionary form to ``path`` as UTF-8 JSON; return the path (see :func:`cpnet_lab.cpnet.io.write_json_dict`)."""
+        """Write the dictionary form to ``path`` as UTF-8 JSON; return the path.
+
+        ``overwrite`` and the errors as :func:`cpnet_lab.cpnet.io.write_json_dict`.
+        """
         from cpnet_lab.cpnet import io as cpnet_io
         return cpnet_io.write_json_dict(self.to_dict(), path, overwrite=overwrite)
 
@@ -257,7 +260,10 @@ class CPNet:
         return cpnet_io.net_from_file(cls, cpnet_io.read_xml_dict(path), path, incomplete)
 
     def write_xml(self, path, overwrite=False):
-        """Write the net as CRISNER XML; return the path (see :func:`cpnet_lab.cpnet.io.write_xml_dict`)."""
+        """Write the net as CRISNER XML; return the path.
+
+        ``overwrite`` and the errors as :func:`cpnet_lab.cpnet.io.write_xml_dict`.
+        """
         from cpnet_lab.cpnet import io as cpnet_io
         return cpnet_io.write_xml_dict(self.to_dict(), path, overwrite=overwrite)
 
