@@ -18,6 +18,7 @@ import numpy as np
 
 from cpnet_lab.arm.dh import DHTable, _has_bool, forward_kinematics, geometric_jacobian
 from cpnet_lab.arm.model import build_model
+from cpnet_lab._checks import as_float_array
 from cpnet_lab.errors import JointLimitError, KinematicsError
 from cpnet_lab.rng import make_rng
 
@@ -173,12 +174,7 @@ def _check_q0(q0, lower, upper, nq, name):
         return None
     if _has_bool(q0):
         raise KinematicsError(f"q0 must be {nq} joint angles (rad), not booleans; got {q0!r}")
-    try:
-        q0 = np.array(q0, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise KinematicsError(f"q0 is not numeric ({exc})") from exc
-    if q0.shape != (nq,):
-        raise KinematicsError(f"q0 must have shape ({nq},) for {name!r}, got {q0.shape}")
+    q0 = as_float_array(q0, "q0", shape=(nq,), error=KinematicsError)
     if not np.all(np.isfinite(q0)):
         raise KinematicsError("q0 contains NaN or infinity")
     out = np.flatnonzero((q0 < lower - 1e-12) | (q0 > upper + 1e-12))
@@ -454,6 +450,16 @@ def solve_ik_numpy(dh_table: DHTable, targets, q0=None, *, max_iterations: int =
     independent check of :func:`solve_ik` (no Pinocchio involved).
     Parameters and result as :func:`solve_ik`, with a D–H table instead of a
     model; the frame is the table's end effector.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from cpnet_lab.arm import KR210, forward_kinematics
+    >>> q = np.array([[0.1, 0.2, -0.3, 0.4, 0.5, -0.6], [0.12, 0.21, -0.31, 0.41, 0.52, -0.6]])
+    >>> targets = forward_kinematics(KR210, q).position                  # position-only IK
+    >>> result = solve_ik_numpy(KR210, targets, q0=q[0] + 0.01)
+    >>> result.q.shape, result.all_converged, bool(result.position_error.max() <= 1e-9)
+    ((2, 6), True, True)
     """
     if not isinstance(dh_table, DHTable):
         raise KinematicsError(f"solve_ik_numpy needs a DHTable, got {type(dh_table).__name__}")

@@ -134,13 +134,29 @@ def read_json_dict(path) -> dict:
 
     Returns
     -------
-    dict
+    d : dict
         The JSON object, unvalidated (see :meth:`CPNet.from_dict`).
 
     Raises
     ------
     DataFileError
         Missing, empty, non-UTF-8 or malformed file, or a top level that is not an object.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import cpnet_lab
+    >>> d = read_json_dict(Path(cpnet_lab.__file__).parents[1] / "tests/data/cpnet/dinner.json")
+    >>> sorted(d), d["parents"]
+    (['cpt', 'domains', 'name', 'parents'], {'S': [], 'W': ['S']})
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     listing = Path(tmp) / "list.json"
+    ...     _ = listing.write_text("[1, 2]")
+    ...     read_json_dict(listing)
+    Traceback (most recent call last):
+    ...
+    cpnet_lab.errors.DataFileError: ...list.json: the top level must be a JSON object, got list
     """
     path = _path(path)
     text = _read_text(path)
@@ -414,15 +430,12 @@ def write_xml_dict(d: dict, path, overwrite: bool = False) -> Path:
 
     Parameters
     ----------
-    d : dict
-        The dictionary form.
-    path : str or pathlib.Path
-    overwrite : bool, optional
-        Replace an existing file; by default an existing file is an error.
+    d, path, overwrite
+        As for :func:`write_json_dict`.
 
     Returns
     -------
-    pathlib.Path
+    path : pathlib.Path
 
     Raises
     ------

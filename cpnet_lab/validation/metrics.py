@@ -42,6 +42,14 @@ def structural_hamming_distance(true, learned) -> int:
     int
         Number of unordered variable pairs whose edge status differs (missing,
         extra or reversed edge; a reversal counts once).
+
+    Examples
+    --------
+    >>> from cpnet_lab.validation import TableNet
+    >>> truth = TableNet(("A", "B"), ((), (0,)), ((1,), (0, 1)))          # A -> B
+    >>> reversed_ = TableNet(("A", "B"), ((1,), ()), ((1, 0), (1,)))      # B -> A
+    >>> structural_hamming_distance(truth, reversed_), structural_hamming_distance(truth, truth)
+    (1, 0)
     """
     truth, guess = _pair(true, learned)
     a, b = truth.edges(), guess.edges()
@@ -55,8 +63,8 @@ def edge_precision_recall(true, learned) -> tuple[float, float]:
 
     Parameters
     ----------
-    true, learned
-        As for :func:`evaluate`.
+    true, learned : TableNet, CPNet or dict
+        The planted and the learned net (as for :func:`evaluate`); their edge sets are compared.
 
     Returns
     -------
@@ -80,12 +88,12 @@ def cpt_agreement(true, learned) -> float:
 
     Parameters
     ----------
-    true, learned
-        As for :func:`evaluate`.
+    true, learned : TableNet, CPNet or dict
+        The planted and the learned net (as for :func:`evaluate`); their CPTs are compared.
 
     Returns
     -------
-    float
+    agreement : float
         In [0, 1].
     """
     truth, guess = _pair(true, learned)
@@ -119,6 +127,15 @@ def pairwise_accuracy(net, comparisons: Comparisons) -> float:
     ------
     InputError
         If the net and the comparisons are over different attributes.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from cpnet_lab.validation import Comparisons, TableNet
+    >>> net = TableNet(("A", "B"), ((), (0,)), ((1,), (0, 1)))     # prefer A = 1, B copies A
+    >>> held_out = Comparisons(np.array([[1, 1], [0, 0]]), np.array([[0, 1], [1, 1]]), ("A", "B"))
+    >>> pairwise_accuracy(net, held_out)                          # 11 > 01 right, 00 > 11 wrong
+    0.5
     """
     if not isinstance(comparisons, Comparisons):
         comparisons = comparisons_from_database(comparisons)
@@ -141,12 +158,12 @@ def optimum_hamming(true, learned) -> int:
 
     Parameters
     ----------
-    true, learned
-        As for :func:`evaluate`.
+    true, learned : TableNet, CPNet or dict
+        The planted and the learned net (as for :func:`evaluate`); their optima are compared.
 
     Returns
     -------
-    int
+    distance : int
         In [0, n_variables].
     """
     truth, guess = _pair(true, learned)
