@@ -42,8 +42,8 @@ else writes to this directory.
 How they are made (details in the `cpnet_lab.recordings.simulate` docstring and `cpnet_lab.errata`):
 
 - subject: one right-handed male, 175 cm, right arm of `cpnet_lab.arm.kinematics.HUMAN_ARM`, shoulder
-  still; rest with the arm hanging (D0) for about 0.9 s, about 3.9 s of motion (3.2 s of it above
-  the speed threshold that segments the reach, in the noise-free plan), rest at the target;
+  still; rest with the arm hanging (D0) for about 1.3 s, about 2.9–3.1 s of motion (detected as
+  3.2 s by the speed threshold that segments the reach, in the noise-free plan), rest at the target;
 - motion: minimum-jerk path (Flash & Hogan 1985) through via points at the nine passing instants,
   with a brisk onset from rest and arrival at rest timed so that the speed-threshold segmentation
   detects the reach where it was planned; every sample checked reachable by the arm (reach shell +
@@ -54,26 +54,32 @@ How they are made (details in the `cpnet_lab.recordings.simulate` docstring and 
   (`frames[].timestamp_usec`, `bodies[].joint_positions` in millimetres, depth-camera axes
   X right / Y down / Z forward, `joint_names`); joint orientations are not simulated and omitted;
   each file also carries a `synthetic` block with its generator, pattern and seed;
-- guarantee: each file, read with `cpnet_lab.recordings.preprocessing.load_trajectory` and its defaults,
-  encodes (Fig. 5) to its pattern, and so it does under the mean and the median filter with radius
-  2–5, every passing point at least {min_margin:.1f} mm from its reference (noise is redrawn until it
-  does; `cpnet_lab.recordings.synthetic_robustness.ROBUST_ACCEPTANCE`). That is all that is guaranteed
-  after noise. The noise-free plan is detected exactly 3.2 s long with every passing point aimed at
-  ≥ 1.75 cm from its reference; in these files noise moves both (measured by this script on the
-  files it wrote): the detected reach lasts {durations} and the smallest distance of a passing
-  point from its reference is {margins}.
+- guarantee: each file, read with `cpnet_lab.recordings.preprocessing.load_trajectory`, encodes
+  (Fig. 5) to its pattern under every documented preprocessing choice — the mean and the median
+  filter, radius 2–5, speed threshold 0.04 / 0.05 / 0.06 m/s (the default ± 20 %), 24 settings —
+  with every passing point at least {min_margin:.1f} mm from its reference
+  (`cpnet_lab.recordings.synthetic_robustness.ROBUST_ACCEPTANCE`). The reach is planned so that the
+  whole speed band is crossed within a frame at both ends (a brief submovement from rest and a brief
+  final submovement to rest); Kinect noise (about 2.9 cm RMS, spikes and untracked frames, not
+  reduced) still moves the crossing, and a noise draw that breaks a setting is redrawn (the number
+  of draws each file needed is in the table below). That is all that is guaranteed after noise.
+  The noise-free plan is detected exactly 3.2 s long; in these files noise moves the detected
+  duration and the margins (measured by this script on the files it wrote): the detected reach
+  lasts {durations} and, at the defaults, the smallest distance of a passing point from its
+  reference is {margins}.
 
-| file | pattern | seed |
-| --- | --- | --- |
+| file | pattern | seed | noise draws until accepted |
+| --- | --- | --- | --- |
 {rows}
 
 Robustness to the preprocessing options (`cpnet_lab.recordings.synthetic_robustness`, measured on
-these files): the smallest |bit margin| under both filters and radius 2–5 at the default speed
-threshold (the generator requires ≥ {min_margin:.1f} mm), how many of the 24 settings (× speed threshold
-0.04 / 0.05 / 0.06 m/s) keep the code, and where each threshold detects the start of the reach:
+these files over the 24 settings): the smallest |bit margin| over all of them and over the 8 filter
+settings at the default threshold, how many of the 24 keep the code, and where each speed threshold
+detects the start and the end of the reach ({stable} of the {count} files keep their code in all 24
+settings; the smallest margin over every file and setting is {grid_min:.1f} mm):
 
-| file | smallest margin, filters × radii (mm) | settings keeping the code (of 24) | detected start at 0.04 / 0.05 / 0.06 m/s (s) |
-| --- | --- | --- | --- |
+| file | smallest margin, 24 settings (mm) | smallest margin, filters × radii (mm) | settings keeping the code (of 24) | detected start at 0.04 / 0.05 / 0.06 m/s (s) | detected end at 0.04 / 0.05 / 0.06 m/s (s) |
+| --- | --- | --- | --- | --- | --- |
 {robustness}
 
 `{judgments}` holds the synthetic subject's 45 pairwise judgments of the `{raw_set}_*` recordings
@@ -95,14 +101,17 @@ def planned():
     return [entry for entries in RECORDING_SETS.values() for entry in entries]
 
 
-def write_recordings(entries, directory):
-    """Simulate and write ``[(name, pattern, seed), ...]`` into ``directory``.
+def write_recordings(entries, directory) -> dict:
+    """Simulate and write ``[(name, pattern, seed), ...]`` into ``directory``; return name → noise draws.
 
     This script is the one writer of data/raw/, so it passes ``allow_raw=True``.
     """
+    attempts = {}
     for name, pattern, seed in entries:
-        simulate.write_recordings([pattern], [name], seed, directory, overwrite=True, allow_raw=True,
-                                  **ROBUST_ACCEPTANCE)
+        made = simulate.write_recordings([pattern], [name], seed, directory, overwrite=True, allow_raw=True,
+                                         **ROBUST_ACCEPTANCE)
+        attempts[name] = made[name].attempts
+    return attempts
 
 
 def write_scores(path: Path) -> None:
@@ -138,20 +147,25 @@ def measured(directory: Path) -> tuple[str, str]:
 def build(directory: Path) -> dict:
     """Write every set, the manifest and the README into ``directory``; return name → sha256."""
     directory.mkdir(parents=True, exist_ok=True)
+    attempts = {}
     for entries in RECORDING_SETS.values():
-        write_recordings(entries, directory)
+        attempts.update(write_recordings(entries, directory))
     write_scores(directory / dataset.RAW_SCORES_FILE)
     write_judgments(directory / dataset.RAW_JUDGMENTS_FILE)
-    rows = "\n".join(f"| `{name}.json` | `{pattern}` | {seed} |" for name, pattern, seed in planned())
+    rows = "\n".join(f"| `{name}.json` | `{pattern}` | {seed} | {attempts[name]} |" for name, pattern, seed in planned())
     durations, margins = measured(directory)
     summaries = {name: robustness_summary(directory / f"{name}.json") for name, _, _ in planned()}
     robustness = "\n".join(
-        f"| `{name}.json` | {r['filter_margin_mm']:.1f} | {r['kept']} | "
-        + " / ".join(f"{t:.2f}" for t in r["starts_s"]) + " |" for name, r in summaries.items())
+        f"| `{name}.json` | {r['grid_margin_mm']:.1f} | {r['filter_margin_mm']:.1f} | {r['kept']} | "
+        + " / ".join(f"{t:.2f}" for t in r["starts_s"]) + " | "
+        + " / ".join(f"{t:.2f}" for t in r["ends_s"]) + " |" for name, r in summaries.items())
+    stable = sum(r["kept"] == 24 for r in summaries.values())
+    grid_min = min(r["grid_margin_mm"] for r in summaries.values())
     (directory / "README.md").write_text(README.format(rows=rows, scores=dataset.RAW_SCORES_FILE,
                                                        judgments=dataset.RAW_JUDGMENTS_FILE,
                                                        raw_set=dataset.RAW_SET, durations=durations,
                                                        margins=margins, robustness=robustness,
+                                                       stable=stable, count=len(summaries), grid_min=grid_min,
                                                        min_margin=MIN_MARGIN * 1000), encoding="utf-8")
     files = sorted([f"{name}.json" for name, _, _ in planned()] + ["README.md", dataset.RAW_SCORES_FILE,
                                                                   dataset.RAW_JUDGMENTS_FILE])

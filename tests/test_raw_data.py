@@ -100,27 +100,48 @@ def test_documented_durations_and_margins_are_those_of_the_files():
 
 
 def test_codes_under_the_preprocessing_grid():
-    """Every recording keeps its code under both filters and radius 2-5 (default speed threshold) with
-    every passing point >= 5 mm from its reference; the +-20 % speed thresholds are reported, and the
-    erratum's numbers are those of the files."""
+    """Every recording keeps its code under both filters, radius 2-5 and speed thresholds 0.04 / 0.05 /
+    0.06 m/s (24 settings) with every passing point >= 5 mm from its reference; the README and the
+    erratum state the numbers of the files."""
     from cpnet_lab.recordings import synthetic_robustness as R
 
     assert len(R.FULL_GRID) == 24 and {o["speed_threshold"] for o in R.FULL_GRID} == {0.04, 0.05, 0.06}
+    assert R.ROBUST_ACCEPTANCE["accept_options"] == R.FULL_GRID
     summaries = {}
     for name in sorted(_manifest()):
         if not name.endswith(".json"):
             continue
         report = R.grid_report(RAW / name)
-        default = report[report.speed_threshold == 0.05]
-        assert default["kept"].all() and (default["margin_mm"] >= R.MIN_MARGIN * 1000).all(), name
+        assert report["kept"].all(), (name, report[~report["kept"]])
+        assert (report["margin_mm"] >= R.MIN_MARGIN * 1000).all(), (name, report["margin_mm"].min())
         summaries[name] = R.robustness_summary(RAW / name)
-        assert summaries[name]["kept"] == int(report["kept"].sum())
-    stable = sum(r["kept"] == 24 for r in summaries.values())
-    shift = max(max(r["starts_s"]) - min(r["starts_s"]) for r in summaries.values())
+        assert summaries[name]["kept"] == 24 and summaries[name]["grid_margin_mm"] == report["margin_mm"].min()
+    assert len(summaries) == 13
+    grid_min = min(r["grid_margin_mm"] for r in summaries.values())
+    shift = max(max(max(r["starts_s"]) - min(r["starts_s"]), max(r["ends_s"]) - min(r["ends_s"]))
+                for r in summaries.values())
     text = R.ERRATA[0].ours
-    assert f"only {stable} of the 13 keep their code in all 24 settings" in text
-    assert f"the detected start moves by up to {shift:.2f} s" in text
-    assert f"at least {min(r['filter_margin_mm'] for r in summaries.values()):.1f} mm" in text
+    assert "all 13 keep their code in all 24 settings" in text
+    assert f"every passing point at least {grid_min:.1f} mm from its reference" in text
+    assert f"the detected start or end moves by at most {shift:.2f} s" in text
     readme = (RAW / "README.md").read_text()
+    assert f"13 of the 13 files keep their code in all 24" in readme
+    assert f"the smallest margin over every file and setting is {grid_min:.1f} mm" in readme
     for name, r in summaries.items():
-        assert f"| `{name}` | {r['filter_margin_mm']:.1f} | {r['kept']} |" in readme
+        assert f"| `{name}` | {r['grid_margin_mm']:.1f} | {r['filter_margin_mm']:.1f} | 24 |" in readme
+
+
+def test_readme_states_the_noise_draws_of_each_file():
+    """The noise is not reduced: the README lists how many draws each file needed under the grid."""
+    module = _script()
+    readme = (RAW / "README.md").read_text()
+    for name, _, _ in module.planned():
+        row = next(line for line in readme.splitlines() if line.startswith(f"| `{name}.json` | `"))
+        draws = int(row.rstrip(" |").rsplit("|", 1)[1])
+        assert 1 <= draws <= simulate_attempts_budget(), (name, draws)
+
+
+def simulate_attempts_budget():
+    from cpnet_lab.recordings.synthetic_robustness import ROBUST_ACCEPTANCE
+
+    return ROBUST_ACCEPTANCE["max_attempts"]

@@ -114,8 +114,11 @@ def test_plan_is_detected_where_planned_and_keeps_the_protocol(code):
     reach = preprocessing.process_frame(clean)
     assert reach.segment.start_time == pytest.approx(plan.reach_start)
     assert reach.segment.end_time == pytest.approx(plan.reach_start + plan.duration)
-    motion = plan.knot_times[-1] - plan.knot_times[0]
-    assert 3.0 <= plan.duration <= 4.0 and 3.0 <= motion <= 4.2
+    motion = plan.knot_times[-1] - plan.knot_times[0]     # the 15-frame smoothing sees motion ~0.1 s early
+    assert 3.0 <= plan.duration <= 4.0 and 2.8 <= motion <= 4.2
+    for threshold in (0.04, 0.06):         # the whole speed band is crossed within a frame at both ends
+        band = preprocessing.process_frame(clean, speed_threshold=threshold).segment
+        assert abs(band.start - reach.segment.start) <= 1 and abs(band.end - reach.segment.end) <= 1
     moving = np.flatnonzero(np.linalg.norm(np.diff(plan.wrist, axis=0), axis=1) > 1e-9)
     assert plan.times[moving[0] + 1] > plan.knot_times[0]      # at rest until the onset
     assert plan.times[moving[-1]] < plan.knot_times[-1]        # at rest from the arrival on

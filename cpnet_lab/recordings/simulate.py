@@ -7,15 +7,17 @@ recordings that follow its protocol, so the series runs out of the box:
   :data:`cpnet_lab.arm.kinematics.HUMAN_ARM` (upper arm + forearm =
   :data:`~cpnet_lab.arm.kinematics.UPPER_ARM_LENGTH` +
   :data:`~cpnet_lab.arm.kinematics.FOREARM_LENGTH` ≈ 0.5535 m), shoulder still;
-* **motion** — rest with the arm hanging (D0), a reach of 3.9 s of motion
-  (3.2 s of it above the chain's speed threshold in the noise-free plan), rest at the target; start
-  and end at zero velocity.  The path is minimum jerk (Flash & Hogan 1985)
-  through via points at fixed times — a piecewise quintic solved exactly — in
-  three parts: a short onset from rest that reaches a set speed just as the
-  chain's speed threshold is to detect the start, the body through the nine
-  passing points at the instants the chain will resample, and a short offset
-  to rest at the target (see :func:`plan_reach` for how the detected start and
-  end are made to fall on planned frames);
+* **motion** — rest with the arm hanging (D0), a reach of about 2.9–3.1 s of
+  motion (detected as 3.2 s by the chain's speed threshold in the noise-free plan),
+  rest at the target; start and end at zero velocity.  The path is minimum jerk
+  (Flash & Hogan 1985) through via points at fixed times — a piecewise quintic
+  solved exactly — in three parts: a brief initial submovement from rest
+  straight to the first passing point, the body through the other passing
+  points at the instants the chain will resample, and a brief final submovement
+  from the last passing point to rest at the target (a reach made of a primary
+  movement and short corrective submovements: Meyer et al. 1988; see
+  :func:`plan_reach` for how the detected start and end are made to fall on
+  planned frames for every speed threshold of 0.04–0.06 m/s);
 * **reachability** — every sample is checked against the arm: the geometric
   shell ``|L_u − L_f| … L_u + L_f`` around the shoulder and position IK with
   :func:`cpnet_lab.arm.kinematics.solve_ik` within the joint limits;
@@ -43,20 +45,22 @@ What is guaranteed, and what is only measured:
 * **noise-free plan** (:attr:`ReachPlan.clean_trajectory`, the chain run on the
   true wrist): guaranteed detected exactly at the planned frames — start at
   ``rest_before`` (1.2 s), end ``duration`` (3.2 s) later — and encoding to the
-  pattern; every passing point is aimed at ≥ 0.8 × ``margin`` × |target|/10
-  (≈ 1.75 cm for the default target) on its side, which the best plan need not
-  reach (over all 512 patterns the smallest |bit margin| is 15.9–21.7 mm);
+  pattern; every passing point is aimed at ≥ 0.8 × its margin on its side
+  (``margin`` × |target|/10 ≈ 2.2 cm, a slow first or last point
+  :data:`~cpnet_lab.recordings.synthetic_plan.SUBMOVEMENTS` × |target|/10); the
+  plan whose noise-free recording keeps the code best over the robustness grid
+  is taken;
 * **after noise** (the written recording, :attr:`SimulatedRecording.trajectory`):
   only the encoding is guaranteed — noise is redrawn until the default chain
   encodes the pattern (and, with ``accept_options`` and ``min_margin``, until
   every listed chain setting does with that margin, as ``scripts/make_raw_data.py``
-  asks through :data:`cpnet_lab.recordings.synthetic_robustness.ROBUST_ACCEPTANCE`).  The detected duration and the margins move with the
-  noise and are measured, not guaranteed: ``data/raw/README.md`` states the
-  detected durations and smallest |bit margins| of the committed recordings
-  (measured by ``scripts/make_raw_data.py`` when it writes them); over all 512 patterns at seed 1 the duration is 2.90–3.40 s (median
-  3.23 s), the detected start 1.10–1.37 s, the smallest |bit margin| 0.2–20.3 mm
-  (median 9.1 mm) and a third of the patterns needed more than one draw (at
-  most 3).
+  asks through :data:`cpnet_lab.recordings.synthetic_robustness.ROBUST_ACCEPTANCE`:
+  all 24 settings of the filter × radius × speed-threshold grid, 5 mm).  The
+  noise itself is never reduced; the detected duration and the margins move
+  with it and are measured, not guaranteed: ``data/raw/README.md`` states the
+  detected durations, the margins over the grid and the noise draws each
+  committed recording needed (measured by ``scripts/make_raw_data.py`` when it
+  writes them).
 
 The generator lives in three modules: :mod:`~cpnet_lab.recordings.synthetic_plan` (minimum
 jerk, the planner, reachability), :mod:`~cpnet_lab.recordings.synthetic_sensor` (skeleton,
@@ -390,20 +394,27 @@ ERRATA = (
               "as 000010000 or 111101111 describe.",
         ours="The generator plans the segment the chain will detect: the detected start S and end E are "
              "fixed frames (1.2 s and 4.4 s), the passing instants S + (i/10)(E − S) are known in advance. "
-             "The onset is a quintic from rest (D0) to edge_speed (0.12 m/s) in lead = 0.25 s, the offset a "
-             "quintic from edge_speed to rest at the target in lag = 0.3 s; their times are found by "
-             "bisection so that the chain detects exactly S and E (a few alternative edge profiles, "
-             "EDGE_PROFILES, are tried in order when the first cannot be detected on time). Motion lasts "
-             "3.7–4.0 s, of which 3.2 s are above the speed threshold; segmentation defaults unchanged. "
-             "Guaranteed only for the noise-free plan: detection exactly at S and E (duration 3.2 s) and "
-             "the encoding; its passing points are aimed at ≥ 0.8 margin (≈ 1.75 cm), measured "
-             "15.9–21.7 mm over all 512 patterns. After Kinect noise only the encoding is guaranteed "
-             "(noise is redrawn until it encodes): the detected duration of the 13 committed recordings "
-             "is 2.80–3.40 s and their smallest bit margin 0.8–15.3 mm (all 512 patterns, seed 1: "
-             "2.90–3.40 s, 0.2–20.3 mm).",
+             "The reach opens with a brief submovement, a quintic from rest (D0) straight to the first "
+             "passing point, arriving at its instant with 0.3 × the speed towards the next one, and closes "
+             "with a brief final submovement from the last passing point to rest at the target; their "
+             "durations are found by bisection so that the chain detects exactly S and E, and inside the "
+             "interval that does so the duration is chosen at which the speed thresholds 0.04 and 0.06 m/s "
+             "detect the same frames. A slow first point (code starting with 0) or slow last point (ending "
+             "with 1) is aimed at 0.3 of the reference spacing instead of 0.45, since the submovement "
+             "must cover the distance at which the smoothed speed crosses the 0.04–0.06 m/s band (about "
+             "20–30 mm of travel) before that instant. Of the candidate plans (SUBMOVEMENTS, then the "
+             "older onset profiles EDGE_PROFILES) the first whose noise-free recording keeps its code with "
+             "12 mm under the whole robustness grid is taken, else the best. Segmentation defaults "
+             "unchanged. Guaranteed only for the noise-free plan: detection exactly at S and E (duration "
+             "3.2 s) and the encoding. After Kinect noise only the encoding is guaranteed (noise is "
+             "redrawn until it holds, for data/raw under all 24 settings of the robustness grid); "
+             "data/raw/README.md states the measured durations and margins.",
         why="With the speed threshold finding the ends, a slow start moves the detected start and with it "
-            "every passing instant, so a plan must be made for the detected segment; a brisk onset and "
-            "arrival make the threshold crossing sharp, so Kinect noise shifts it by at most a frame.",
+            "every passing instant, so a plan must be made for the detected segment. A creeping onset "
+            "leaves the smoothed speed inside the 0.04–0.06 m/s band for many frames, so the threshold "
+            "decides where the reach begins; a brief submovement crosses the band within a frame. Kinect "
+            "noise at rest reaches the lower threshold now and then and still moves the crossing, hence "
+            "the redraws.",
     ),
 )
 

@@ -22,9 +22,10 @@ from cpnet_lab.errors import InputError
 from cpnet_lab.recordings import encoding
 from cpnet_lab.recordings import preprocessing
 from cpnet_lab.recordings import readers as recording
+from cpnet_lab.recordings.synthetic_robustness import FULL_GRID, margin_under
 from cpnet_lab.recordings.synthetic_sensor import DEFAULT_TARGET, FPS, KinectPlacement, _arm_lengths, rest_wrist
 
-__all__ = ["ReachPlan", "EDGE_PROFILES", "minimum_jerk_through", "plan_reach", "arm_reachable"]
+__all__ = ["ReachPlan", "EDGE_PROFILES", "SUBMOVEMENTS", "ROBUST_PLAN_MARGIN", "minimum_jerk_through", "plan_reach", "arm_reachable"]
 
 # --- minimum jerk ----------------------------------------------------------------------------------
 
@@ -199,46 +200,104 @@ def _solve_monotone(detect, want_frame, low, high, increasing, rounds=20):
     return best
 
 
+def _solve_centred(detect, want_frame, low, high, increasing, band=(), rounds=8, samples=9):
+    """:func:`_solve_monotone`, then the ``x`` that keeps the detection steadiest.
+
+    The chain's detection is an integer frame, so a whole interval of ``x`` hits
+    ``want_frame`` at the default threshold; of ``samples`` points across it the one at
+    which the other thresholds of ``band`` miss ``want_frame`` by the fewest frames in
+    total is taken (the one nearest the middle among equals). ``detect(x, threshold)``
+    gives the frame (``threshold`` None: the default).
+    """
+    x, frame = _solve_monotone(lambda v: detect(v, None), want_frame, low, high, increasing)
+    if frame != want_frame:
+        return x, frame
+    ends = []
+    for outside in (low, high):
+        inside = x
+        for _ in range(rounds):
+            middle = 0.5 * (inside + outside)
+            if detect(middle, None) == want_frame:
+                inside = middle
+            else:
+                outside = middle
+        ends.append(inside)
+    centre = 0.5 * (ends[0] + ends[1])
+    tries = np.linspace(ends[0], ends[1], samples)
+    cost = [(sum(abs(detect(v, c) - want_frame) for c in band), abs(v - centre), v) for v in tries]
+    best = min(cost)[2]
+    return (best, want_frame) if detect(best, None) == want_frame else (x, frame)
+
+
 #: Onset/offset profiles tried in order by :func:`plan_reach`: (edge_speed m/s, lead s, lag s).
 EDGE_PROFILES = ((0.12, 0.25, 0.3), (0.16, 0.25, 0.3), (0.12, 0.4, 0.4), (0.1, 0.4, 0.4),
                  (0.16, 0.25, 0.4), (0.12, 0.25, 0.4), (0.2, 0.25, 0.3), (0.14, 0.3, 0.35),
                  (0.14, 0.25, 0.25))
 
 
+#: Submovement edges tried first (in order) when a pattern starts with 0 or ends with 1:
+#: (margin of that edge bit as a fraction of the reference spacing, creep factor).
+SUBMOVEMENTS = ((0.3, 0.3), (0.25, 0.3), (0.35, 0.3), (0.3, 0.6))
+#: A plan whose noise-free recording keeps its code with this margin (m) under every setting of
+#: the robustness grid is taken at once; otherwise the best candidate is.
+ROBUST_PLAN_MARGIN = 0.012
+
+
+def _candidates(bits, margin, edge_profiles, submovements):
+    """(profile, per-bit margins) pairs in the order :func:`plan_reach` tries them."""
+    uniform = np.full(9, float(margin))
+    for edge_margin, creep in submovements:
+        margins = uniform.copy()
+        if bits[0] == 0:
+            margins[0] = edge_margin
+        if bits[-1] == 1:
+            margins[-1] = edge_margin
+        yield (("submovement", creep), ("submovement", creep)), margins
+    for edge_speed, lead, lag in edge_profiles:
+        yield (("brisk", edge_speed, lead), ("brisk", edge_speed, lag)), uniform
+
+
 def plan_reach(pattern, target=DEFAULT_TARGET, duration: float = 3.2, rest_before: float = 1.2,
                rest_after: float = 1.0, bulge: float = 0.04, margin: float = 0.45,
                placement: KinectPlacement = KinectPlacement(), pipeline_options: dict | None = None,
-               iterations: int = 12, edge_profiles=EDGE_PROFILES) -> ReachPlan:
+               iterations: int = 12, edge_profiles=EDGE_PROFILES, submovements=SUBMOVEMENTS,
+               robust_grid=FULL_GRID, robust_margin: float = ROBUST_PLAN_MARGIN) -> ReachPlan:
     """Plan a noise-free minimum-jerk reach whose §2.3 encoding is ``pattern``.
 
     The planner knows the chain, so it plans the reach *the chain will detect*:
     the detected start ``S`` is the frame at ``rest_before`` and the detected
     end ``E`` the frame ``duration`` later; the nine passing instants are then
     known in advance, ``τ_i = S + (i/10)(E − S)``.  The path is minimum jerk
-    (:func:`minimum_jerk_through`) through knots at fixed times: at rest at D0
-    at the onset ``S − lead``, a knot at ``S``, the nine passing points at
-    ``τ_i``, a knot at ``E`` and at rest at the target at ``E + lag``:
+    (:func:`minimum_jerk_through`) through knots at fixed times:
 
     1. directions: the base path, minimum jerk from D0 to the target through one
        via point at mid-time ``bulge`` metres off the straight line towards the
        shoulder, gives the direction of each passing point from D0;
     2. radii: each passing point's distance from D0 is the Fig. 5 reference
-       (i/10)|target| ± ``margin`` × |target|/10, the sign from the pattern;
-    3. onset and offset: how far the wrist has got at ``S`` (a fraction of the
-       first passing point's distance) is found by bisection so that the chain's
-       speed threshold detects the start exactly at frame ``S`` (the further it
-       has got, the earlier the detected start); how far it still has to go at
-       ``E`` likewise for the detected end;
+       (i/10)|target| ± its margin × |target|/10, the sign from the pattern
+       (``margin``; a first bit 0 or last bit 1 gets the submovement's own margin);
+    3. onset and offset (first tried: :data:`SUBMOVEMENTS`): a brief submovement
+       from rest straight to the first passing point, arriving at ``τ_1`` with
+       ``creep`` × the secant speed to the second, and mirrored at the end from
+       ``τ_9`` to rest at the target; their durations are found by bisection so
+       that the chain detects the start exactly at frame ``S`` and the end at
+       ``E``, and, inside the interval of durations that does so, the one at which
+       the other speed thresholds of ``robust_grid`` (0.04 and 0.06 m/s) detect
+       the same frames is taken — the speed crosses the whole band within a frame;
+       (fallback: :data:`EDGE_PROFILES`, an onset to a set speed before ``τ_1``);
     4. the noise-free recording is run through the default §2.3 chain and every
        radius corrected by what it misses against the chain's own target (the
        filtered wrist at ``E``); steps 3–4 repeat until the chain detects
-       exactly ``[S, E]`` and every passing point lies at least ``0.8 margin``
-       on the requested side.
+       exactly ``[S, E]`` and every passing point lies at least 0.8 of its margin
+       on the requested side;
+    5. of the candidate edge profiles the first whose noise-free recording keeps
+       the code with ``robust_margin`` under every setting of ``robust_grid`` is
+       taken, else the one with the largest such margin.
 
-    Constraints (recorded in :data:`ERRATA`): the wrist rests at D0 for
-    ``rest_before − lead`` s, moves for ``duration + lead + lag`` s (3.9 s with
-    the defaults: the protocol's "three or four seconds"; the speed threshold
-    does not count the slow ``lead`` and ``lag`` tails) and rests at the target
+    Constraints (recorded in :data:`ERRATA`): the wrist rests at D0 until the
+    onset (0.07–0.2 s after ``S``: the chain's 15-frame smoothing sees motion
+    before it starts), moves for about 2.9–3.1 s with the defaults (3.2 s
+    detected; the protocol's "three or four seconds") and rests at the target
     afterwards; samples beyond the arm's length are pulled back onto the reach
     sphere; :func:`simulate_reach` checks the path with :func:`arm_reachable`.
 
@@ -273,6 +332,16 @@ def plan_reach(pattern, target=DEFAULT_TARGET, duration: float = 3.2, rest_befor
         near ``S``; it leaves the body of the path at ``edge_speed`` near ``E``
         and comes to rest at the target ``lag`` s later. The first profile whose
         plan the chain detects on time with the required margin is used.
+    submovements : sequence of (edge_margin, creep)
+        Submovement edges tried first (default :data:`SUBMOVEMENTS`): margin of a
+        slow first/last bit (fraction of the reference spacing) and the arrival
+        speed at ``τ_1`` (departure at ``τ_9``) as a fraction of the secant speed.
+    robust_grid : sequence of dict
+        Chain settings the noise-free plan is checked under (default
+        :data:`~cpnet_lab.recordings.synthetic_robustness.FULL_GRID`); its speed
+        thresholds are the band the edges are timed for.
+    robust_margin : float
+        Bit margin (m) under ``robust_grid`` at which a candidate is taken at once.
 
     Returns
     -------
@@ -318,71 +387,117 @@ def plan_reach(pattern, target=DEFAULT_TARGET, duration: float = 3.2, rest_befor
     radial = np.linalg.norm(natural, axis=1)
     directions = np.where(radial[:, None] > 1e-3, natural / np.maximum(radial, 1e-12)[:, None],
                           (direction + side) / np.linalg.norm(direction + side))
-    via_r = (fractions + want * margin / 10) * length
+    band = sorted({o["speed_threshold"] for o in robust_grid if "speed_threshold" in o})
     best = None
-    for edge_speed, lead, lag in edge_profiles:
-        found = _plan_edges(edge_speed, lead, lag, times, instants, start_t, end_t, start_frame, end_frame,
-                            directions, via_r.copy(), goal, d0, want, fractions, margin, placement, options,
-                            iterations)
-        if found is not None and (best is None or found[0] > best[0]):
-            best = found
-        if best is not None and best[0] >= 0.8 * margin:
+    for profile, margins in _candidates(bits, margin, edge_profiles, submovements):
+        found = _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame, directions,
+                            (fractions + want * margins / 10) * length, goal, d0, want, fractions, margins,
+                            placement, options, iterations, band)
+        if found is None or found[0] <= 0:
+            continue
+        clean = _frames_from_positions(times, placement.to_camera(found[3]))
+        robust = min(margin_under(clean, encoding.pattern_to_string(bits), {**options, **o}) for o in robust_grid)
+        if best is None or robust > best[0]:
+            best = (robust, *found[1:])
+        if robust >= robust_margin:
             break
-    if best is None or best[0] <= 0:
-        got = "the chain never detected the planned reach" if best is None else \
-            f"best margin {best[0]:.2f} of the reference spacing"
+    if best is None:
         raise InputError(f"no noise-free reach encodes to {encoding.pattern_to_string(bits)} with target "
-                         f"{np.round(target, 3).tolist()} ({got})")
+                         f"{np.round(target, 3).tolist()} (no edge profile was detected on time with "
+                         "every passing point on its side)")
     score, knots_t, knots_p, wrist, clean = best
     return ReachPlan(bits, times, wrist, knots_t, knots_p, clean, start_t, end_t - start_t)
 
 
-def _plan_edges(edge_speed, lead, lag, times, instants, start_t, end_t, start_frame, end_frame, directions,
-                via_r, goal, d0, want, fractions, margin, placement, options, iterations):
-    """Steps 3–4 of :func:`plan_reach` for one edge profile: (score, knots_t, knots_p, wrist, trajectory)."""
-    onset_shift, offset_shift = 0.1, -0.1
+def _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame, directions, via_r, goal, d0,
+                want, fractions, margins, placement, options, iterations, band=()):
+    """Steps 3–4 of :func:`plan_reach` for one edge profile: (score, knots_t, knots_p, wrist, trajectory).
 
-    def path_of(onset_shift, offset_shift, via_r):
+    ``profile`` is ``(onset, offset)``, each ``("brisk", edge_speed, lead)`` (a quintic from rest
+    to ``edge_speed`` at a knot before the first passing instant, whose time is solved for) or
+    ``("submovement", creep)`` (a quintic from rest straight to the first passing point, reached
+    at its instant with ``creep`` × the secant speed to the next one, whose duration is solved
+    for); the offset mirrors it at the end.
+    """
+    onset, offset = profile
+    sub_on, sub_off = onset[0] == "submovement", offset[0] == "submovement"
+    # the solved-for quantity: onset/offset knot shift (brisk, s) or onset/offset duration (submovement, s)
+    on_x, off_x = (0.25 if sub_on else 0.1), (0.25 if sub_off else -0.1)
+
+    def path_of(on_x, off_x, via_r):
         via = directions * np.maximum(via_r, 0.0)[:, None]
-        approach = (goal - via[-1]) / max(float(np.linalg.norm(goal - via[-1])), 1e-9)
-        v_start, v_end = edge_speed * directions[0], edge_speed * approach
-        p_start, p_end = 0.5 * lead * v_start, goal - 0.5 * lag * v_end
-        t_start, t_end = start_t + onset_shift, end_t + offset_shift
-        onset = minimum_jerk_through([t_start - lead, t_start], [np.zeros(3), p_start], end_velocity=v_start)
-        body = minimum_jerk_through(np.concatenate([[t_start], instants, [t_end]]),
-                                    np.vstack([p_start, via, p_end]), v_start, v_end)
-        offset = minimum_jerk_through([t_end, t_end + lag], [p_end, goal], start_velocity=v_end)
-        path = np.where((times <= t_start)[:, None], onset(times),
-                        np.where((times >= t_end)[:, None], offset(times), body(times)))
-        knots_t = np.array([t_start - lead, t_start, *instants, t_end, t_end + lag])
-        knots_p = np.vstack([np.zeros(3), p_start, via, p_end, goal])
+        pieces, knots_t, knots_p = [], [], []
+        if sub_on:
+            v_start = onset[1] * (via[1] - via[0]) / (instants[1] - instants[0])
+            t_start, p_start = instants[0], via[0]
+            pieces.append((times <= t_start, minimum_jerk_through([t_start - on_x, t_start], [np.zeros(3), p_start],
+                                                                  end_velocity=v_start)))
+            body_t, body_p = list(instants), list(via)
+            knots_t += [t_start - on_x]
+            knots_p += [np.zeros(3)]
+        else:
+            edge_speed, lead = onset[1], onset[2]
+            v_start = edge_speed * directions[0]
+            t_start, p_start = start_t + on_x, 0.5 * lead * v_start
+            pieces.append((times <= t_start, minimum_jerk_through([t_start - lead, t_start], [np.zeros(3), p_start],
+                                                                  end_velocity=v_start)))
+            body_t, body_p = [t_start, *instants], [p_start, *via]
+            knots_t += [t_start - lead]
+            knots_p += [np.zeros(3)]
+        if sub_off:
+            v_end = offset[1] * (via[-1] - via[-2]) / (instants[-1] - instants[-2])
+            t_end = instants[-1]
+            tail = minimum_jerk_through([t_end, t_end + off_x], [via[-1], goal], start_velocity=v_end)
+            last_t = t_end + off_x
+        else:
+            edge_speed, lag = offset[1], offset[2]
+            approach = (goal - via[-1]) / max(float(np.linalg.norm(goal - via[-1])), 1e-9)
+            v_end = edge_speed * approach
+            t_end, p_end = end_t + off_x, goal - 0.5 * lag * v_end
+            body_t, body_p = [*body_t, t_end], [*body_p, p_end]
+            tail = minimum_jerk_through([t_end, t_end + lag], [p_end, goal], start_velocity=v_end)
+            last_t = t_end + lag
+        body = minimum_jerk_through(np.array(body_t), np.vstack(body_p), v_start, v_end)
+        path = np.where(pieces[0][0][:, None], pieces[0][1](times),
+                        np.where((times >= t_end)[:, None], tail(times), body(times)))
+        knots_t = np.array([*knots_t, *body_t, last_t])
+        knots_p = np.vstack([*knots_p, *body_p, goal])
         return knots_t, knots_p, _inside_reach(d0 + path)
 
-    def start_of(shift):
-        return _detected(times, path_of(shift, offset_shift, via_r)[2], placement, options).start
+    def at(threshold):
+        return options if threshold is None else {**options, "speed_threshold": threshold}
 
-    def end_of(shift):
-        return _detected(times, path_of(onset_shift, shift, via_r)[2], placement, options).end
+    def start_of(x, threshold):
+        return _detected(times, path_of(x, off_x, via_r)[2], placement, at(threshold)).start
+
+    def end_of(x, threshold):
+        return _detected(times, path_of(on_x, x, via_r)[2], placement, at(threshold)).end
 
     best = None
     for _ in range(iterations):
-        onset_shift, _ = _solve_monotone(start_of, start_frame, -0.15, min(0.25, instants[0] - start_t - 0.05),
-                                         increasing=True)
-        offset_shift, _ = _solve_monotone(end_of, end_frame, max(-0.25, instants[-1] - end_t + 0.05), 0.15,
-                                          increasing=True)
-        knots_t, knots_p, wrist = path_of(onset_shift, offset_shift, via_r)
+        if sub_on:      # a longer onset starts earlier: the detected start falls as it grows
+            on_x, _ = _solve_centred(start_of, start_frame, 0.12, 0.6, increasing=False, band=band)
+        else:
+            on_x, _ = _solve_centred(start_of, start_frame, -0.15, min(0.25, instants[0] - start_t - 0.05),
+                                      increasing=True, band=band)
+        if sub_off:     # a longer offset ends later
+            off_x, _ = _solve_centred(end_of, end_frame, 0.12, 0.6, increasing=True, band=band)
+        else:
+            off_x, _ = _solve_centred(end_of, end_frame, max(-0.25, instants[-1] - end_t + 0.05), 0.15,
+                                       increasing=True, band=band)
+        knots_t, knots_p, wrist = path_of(on_x, off_x, via_r)
         processed = _pipeline(_frames_from_positions(times, placement.to_camera(wrist)), options)
         trajectory = processed.trajectory
         reach_len = float(np.linalg.norm(trajectory[-1]))
         reference = fractions * reach_len
         achieved = np.linalg.norm(trajectory[1:-1], axis=1)
         on_time = processed.segment.start == start_frame and processed.segment.end == end_frame
-        score = float(np.min(want * (achieved - reference))) / (reach_len / 10)
+        score = float(np.min(want * (achieved - reference) / margins)) / (reach_len / 10)
         if on_time and (best is None or score > best[0]):
             best = (score, knots_t, knots_p, wrist, trajectory)
-        if on_time and score >= 0.8 * margin:
+        if on_time and score >= 0.8:
             break
-        desired = reference + want * margin * reach_len / 10
+        desired = reference + want * margins * reach_len / 10
         via_r = via_r + (desired - achieved)
     return best
 

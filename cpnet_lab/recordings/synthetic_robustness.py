@@ -6,8 +6,8 @@ reach (0.05 m/s ± 20 %).  :func:`grid_report` runs the chain under every
 combination of :data:`FULL_GRID` and reports, per setting, the code and the
 smallest distance of a passing point from its reference (the bit margin).
 :data:`FILTER_GRID` (both filters, radius 2–5, default speed threshold) is
-what ``scripts/make_raw_data.py`` asks the generator to guarantee with a
-margin of at least :data:`MIN_MARGIN`.
+the default-threshold part; ``scripts/make_raw_data.py`` asks the generator for
+:data:`FULL_GRID` with a margin of at least :data:`MIN_MARGIN` (:data:`ROBUST_ACCEPTANCE`).
 
 Examples
 --------
@@ -37,11 +37,12 @@ FILTER_GRID = tuple({"filter": f, "radius": r} for f, r in itertools.product(FIL
 #: FILTER_GRID x the three speed thresholds.
 FULL_GRID = tuple({"filter": f, "radius": r, "speed_threshold": s}
                   for f, r, s in itertools.product(FILTERS, RADII, SPEED_THRESHOLDS))
-#: Smallest bit margin make_raw_data.py asks for under FILTER_GRID, m.
+#: Smallest bit margin make_raw_data.py asks for under FULL_GRID, m.
 MIN_MARGIN = 0.005
-#: Keyword arguments of simulate_reach for the committed recordings: every FILTER_GRID setting keeps
-#: the code with a bit margin of at least MIN_MARGIN.
-ROBUST_ACCEPTANCE = {"accept_options": FILTER_GRID, "min_margin": MIN_MARGIN}
+#: Keyword arguments of simulate_reach for the committed recordings: every FULL_GRID setting keeps
+#: the code with a bit margin of at least MIN_MARGIN (noise draws that miss are redrawn, at most
+#: max_attempts of them).
+ROBUST_ACCEPTANCE = {"accept_options": FULL_GRID, "min_margin": MIN_MARGIN, "max_attempts": 200}
 
 
 def margin_under(frame, code: str, options: dict) -> float:
@@ -104,9 +105,12 @@ def robustness_summary(path) -> dict:
     Returns
     -------
     dict
+        ``grid_margin_mm``: smallest |bit margin| over :data:`FULL_GRID`, negated where a setting
+        changes the code (NaN if the chain fails);
         ``filter_margin_mm``: smallest |bit margin| over :data:`FILTER_GRID`;
         ``kept``: settings of :data:`FULL_GRID` (of 24) that keep the default code;
-        ``starts_s``: detected start of the reach at each of :data:`SPEED_THRESHOLDS`, s.
+        ``starts_s``, ``ends_s``: detected start and end of the reach at each of
+        :data:`SPEED_THRESHOLDS`, s.
     """
     import pandas as pd
 
@@ -115,10 +119,13 @@ def robustness_summary(path) -> dict:
     frame = readers.read_recording(path)
     report = _report(frame, FULL_GRID, pd)
     default = report["speed_threshold"] == 0.05
-    starts = tuple(float(preprocessing.process_frame(frame, speed_threshold=s).segment.start_time)
-                   for s in SPEED_THRESHOLDS)
-    return {"filter_margin_mm": float(report.loc[default, "margin_mm"].min()),
-            "kept": int(report["kept"].sum()), "starts_s": starts}
+    segments = [preprocessing.process_frame(frame, speed_threshold=s).segment for s in SPEED_THRESHOLDS]
+    signed = report["margin_mm"].where(report["kept"], -report["margin_mm"])
+    return {"grid_margin_mm": float(signed.min()),
+            "filter_margin_mm": float(report.loc[default, "margin_mm"].min()),
+            "kept": int(report["kept"].sum()),
+            "starts_s": tuple(float(s.start_time) for s in segments),
+            "ends_s": tuple(float(s.end_time) for s in segments)}
 
 
 ERRATA = (
@@ -128,13 +135,17 @@ ERRATA = (
         kind="reconstruction",
         paper="The paper fixes neither the filter radius nor how the reach is segmented.",
         ours="The 13 committed recordings keep their code under the mean and the median filter, radius "
-             "2–5, at the default speed threshold, each with every passing point at least 5.0 mm from its "
-             "reference (the generator redraws noise until this holds). Under speed thresholds "
-             "0.04 and 0.06 m/s (± 20 %) only 5 of the 13 keep their code in all 24 settings: the detected "
-             "start moves by up to 0.73 s, which moves every passing point of a slow-starting reach by "
-             "more than its margin. data/raw/README.md lists every file.",
-        why="A code that starts with 0s needs a slow start, and the speed threshold then decides when "
-            "the reach begins; the generator cannot make the segmentation insensitive to it without "
-            "changing the reaches' onset, so the target is met for the filter options only.",
+             "2–5 and speed thresholds 0.04, 0.05 and 0.06 m/s (± 20 %): all 13 keep their code in all 24 "
+             "settings, with every passing point at least 5.7 mm from its reference; the detected start or "
+             "end moves by at most 0.13 s between thresholds. The reaches are planned so that the "
+             "noise-free recording crosses the whole 0.04–0.06 m/s band within a frame at both ends (a "
+             "brief submovement from rest and to rest); with Kinect noise at the documented level "
+             "(about 2.9 cm RMS, spikes and untracked frames) a noise draw that breaks a setting is "
+             "redrawn, and data/raw/README.md lists how many draws each file needed.",
+        why="A code that starts with 0s needs a slow start, and a creeping onset leaves the speed inside "
+            "the threshold band for many frames; a brief submovement makes the crossing sharp. The "
+            "Kinect noise alone gives smoothed wrist speeds at rest that reach the 0.04 m/s threshold "
+            "now and then, so noise can still move the crossing, which is why draws are checked on the "
+            "grid.",
     ),
 )
