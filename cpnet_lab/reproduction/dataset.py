@@ -127,9 +127,9 @@ ERRATA = (
              "Fig. 6, Table 2 and 000001111 for α1 in [0, 8/15) and α2 in [2/3, 3/4) (area 0.0444), with "
              "Table 1's and Fig. 4's comparisons. Targets: the optimum wins 7 of its 9 comparisons; "
              "34 of the 45 judgments (76%) agree with the human-likeness order; their log-likelihood "
-             "-23.61 is at percentile 52 of 2,000 subjects simulated from the same model (Kendall tau "
+             "-24.25 is at percentile 49 of 2,000 subjects simulated from the same model (Kendall tau "
              "between wins and human-likeness 0.49; the maximum-likelihood noise scale of the judgments "
-             "is 14.4 mm).",
+             "is 14.8 mm).",
         why="Pairwise judgments with ordinary noise are the natural reading of '45 comparison data'; a "
             "subject computed from the recordings makes the data set a model that can be questioned, "
             "and the search is committed so the reconstruction can be rerun.",
