@@ -243,6 +243,18 @@ SUBMOVEMENTS = ((0.3, 0.3), (0.25, 0.3), (0.35, 0.3), (0.3, 0.6))
 ROBUST_PLAN_MARGIN = 0.012
 
 
+def _check_submovements(submovements) -> None:
+    """Refuse submovement edges that are not (edge_margin in (0, 1), creep in [0, 1.5]) number pairs."""
+    if isinstance(submovements, (str, bytes)):
+        raise InputError(f"submovements must be a sequence of (edge_margin, creep) pairs, got {submovements!r}")
+    for entry in submovements:
+        numbers = isinstance(entry, (tuple, list)) and len(entry) == 2 and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in entry)
+        if not numbers or not 0.0 < entry[0] < 1.0 or not 0.0 <= entry[1] <= 1.5:
+            raise InputError(f"submovement {entry!r}: need (edge_margin in (0, 1) of the reference spacing, "
+                             "creep in [0, 1.5] of the secant speed)")
+
+
 def _candidates(bits, margin, edge_profiles, submovements):
     """(profile, per-bit margins) pairs in the order :func:`plan_reach` tries them."""
     uniform = np.full(9, float(margin))
@@ -364,6 +376,9 @@ def plan_reach(pattern, target=DEFAULT_TARGET, duration: float = 3.2, rest_befor
                          "the end of the reach can be found")
     if not 0.0 < margin < 1.0:
         raise InputError(f"margin {margin} must lie in (0, 1) (fraction of the reference spacing)")
+    _check_submovements(submovements)
+    if isinstance(robust_margin, bool) or not isinstance(robust_margin, (int, float)) or not 0 <= robust_margin < 0.05:
+        raise InputError(f"robust_margin must be a number of metres in [0, 0.05), got {robust_margin!r}")
     d0 = rest_wrist()
     goal = np.asarray(target, dtype=float) - d0
     length = float(np.linalg.norm(goal))
