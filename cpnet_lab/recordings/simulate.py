@@ -378,7 +378,8 @@ ERRATA = (
         ours="Minimum jerk through via points at fixed times (C4 piecewise quintic): the nine passing "
              "points are via points at the instants the default chain resamples, in the directions of a "
              "base path (one via point at mid-time, 4 cm off the straight line towards the shoulder), at "
-             "the Fig. 5 reference distance ± margin (0.45 × |target|/10, sign from the pattern); radii are "
+             "the Fig. 5 reference distance ± margin (0.45 × |target|/10, 0.3 for a slow first or last point; sign "
+             "from the pattern); radii are "
              "corrected until the chain, on the noise-free recording, sees every passing point at least "
              "0.8 margin on the requested side. Samples beyond the arm's length are pulled back onto the "
              "reach sphere.",
