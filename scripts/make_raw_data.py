@@ -41,7 +41,7 @@ else writes to this directory.
 
 How they are made (details in the `cpnet_lab.recordings.simulate` docstring and `cpnet_lab.errata`):
 
-- subject: one right-handed male, 175 cm, right arm of `cpnet_lab.arm.kinematics.HUMAN_ARM`, shoulder
+- subject: one right-handed male, 175 cm, right arm of `cpnet_lab.arm.HUMAN_ARM`, shoulder
   still; rest with the arm hanging (D0) for about 1.3 s, about 2.9–3.1 s of motion (detected as
   3.2 s by the speed threshold that segments the reach, in the noise-free plan), rest at the target;
 - motion: minimum-jerk path (Flash & Hogan 1985) through via points at the nine passing instants,

@@ -75,7 +75,7 @@ def _code_notebook(path, *sources):
 def test_notebook_stages_reads_imports_attributes_and_the_front_door(tmp_path):
     _code_notebook(tmp_path / "01_a.ipynb", "from cpnet_lab import (errata, learning as L,\n    figures)",
                    "import cpnet_lab\nresult = cpnet_lab.reproduce_paper()\nx = cpnet_lab.validation.curves",
-                   "from cpnet_lab.arm.kinematics import forward_kinematics")
+                   "from cpnet_lab.arm.dh import forward_kinematics")
     _code_notebook(tmp_path / "02_b.ipynb", "import cpnet_lab\ncpnet_lab.load_trajectory('x.csv')")
     (tmp_path / "notes.ipynb").write_text("{}")            # not part of the series
     assert series.notebook_stages(tmp_path / "01_a.ipynb") == ["arm", "learning", "reproduction", "validation"]

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from cpnet_lab.recordings import encoding
-from cpnet_lab.arm import kinematics
+from cpnet_lab import arm
 from cpnet_lab.recordings import preprocessing
 from cpnet_lab.recordings import readers as recording
 from cpnet_lab.recordings import simulate
@@ -88,7 +88,7 @@ def test_simulated_document_follows_the_offline_processor_layout(tmp_path):
 def test_noise_free_plan_is_reachable_and_starts_at_rest():
     plan = simulate.plan_reach("000000111")
     assert plan.wrist[0] == pytest.approx(simulate.rest_wrist())
-    assert np.linalg.norm(plan.wrist, axis=1).max() <= kinematics.UPPER_ARM_LENGTH + kinematics.FOREARM_LENGTH + 1e-9
+    assert np.linalg.norm(plan.wrist, axis=1).max() <= arm.UPPER_ARM_LENGTH + arm.FOREARM_LENGTH + 1e-9
     assert simulate.arm_reachable(plan.wrist[::6]).all()
     assert not simulate.arm_reachable([[0.0, 0.0, -0.7], [0.0, 0.0, -0.05]], use_ik=False).any()
 

@@ -10,7 +10,7 @@ chain), :mod:`~cpnet_lab.arm.closed_form` (the KR210's closed form) and
 
 from __future__ import annotations
 
-from cpnet_lab.arm import dh, arms, model, ik, closed_form, kinematics, drawing
+from cpnet_lab.arm import dh, arms, model, ik, closed_form, drawing
 from cpnet_lab.arm.dh import (
     DHJoint, DHTable, FKResult, dh_transform, check_configuration, forward_kinematics, tip_poses, geometric_jacobian,
     manipulability, sample_workspace,
@@ -22,7 +22,7 @@ from cpnet_lab.arm.closed_form import BRANCH_NAMES, KR210IKResult, kr210_ik, kr2
 from cpnet_lab.arm.drawing import new_3d_axes, draw_arm, draw_dh_frames, draw_workspace, set_equal_aspect
 
 __all__ = [
-    'dh', 'arms', 'model', 'ik', 'closed_form', 'kinematics', 'drawing',
+    'dh', 'arms', 'model', 'ik', 'closed_form', 'drawing',
     'DHJoint', 'DHTable', 'FKResult', 'dh_transform', 'check_configuration', 'forward_kinematics', 'tip_poses',
     'geometric_jacobian', 'manipulability', 'sample_workspace',
     'HUMAN_ARM', 'KR210', 'SUBJECT_STATURE', 'UPPER_ARM_LENGTH', 'FOREARM_LENGTH', 'HAND_LENGTH',

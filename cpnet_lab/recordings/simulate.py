@@ -4,9 +4,9 @@ The paper's recordings were never published.  This generator produces
 recordings that follow its protocol, so the series runs out of the box:
 
 * **subject** — one right-handed male, 175 cm, right arm of
-  :data:`cpnet_lab.arm.kinematics.HUMAN_ARM` (upper arm + forearm =
-  :data:`~cpnet_lab.arm.kinematics.UPPER_ARM_LENGTH` +
-  :data:`~cpnet_lab.arm.kinematics.FOREARM_LENGTH` ≈ 0.5535 m), shoulder still;
+  :data:`cpnet_lab.arm.HUMAN_ARM` (upper arm + forearm =
+  :data:`~cpnet_lab.arm.UPPER_ARM_LENGTH` +
+  :data:`~cpnet_lab.arm.FOREARM_LENGTH` ≈ 0.5535 m), shoulder still;
 * **motion** — rest with the arm hanging (D0), a reach of about 2.9–3.1 s of
   motion (detected as 3.2 s by the chain's speed threshold in the noise-free plan),
   rest at the target; start and end at zero velocity.  The path is minimum jerk
@@ -20,7 +20,7 @@ recordings that follow its protocol, so the series runs out of the box:
   planned frames for every speed threshold of 0.04–0.06 m/s);
 * **reachability** — every sample is checked against the arm: the geometric
   shell ``|L_u − L_f| … L_u + L_f`` around the shoulder and position IK with
-  :func:`cpnet_lab.arm.kinematics.solve_ik` within the joint limits;
+  :func:`cpnet_lab.arm.solve_ik` within the joint limits;
 * **sensor** — a virtual Kinect 2.5 m in front of the subject (2–3 m is where
   the paper quotes its best precision, 1.5–3 cm), lens 1.2 m above the floor,
   level, facing the subject, centred on the subject's midline; 30 Hz; error =

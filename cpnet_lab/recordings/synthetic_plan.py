@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cpnet_lab.arm import kinematics
+from cpnet_lab import arm
 from cpnet_lab.errors import InputError
 from cpnet_lab.recordings import encoding
 from cpnet_lab.recordings import preprocessing
@@ -523,9 +523,9 @@ def arm_reachable(wrist, use_ik: bool = True, tolerance: float = 1e-6,
 
     Geometric test: the distance from the shoulder must lie in the shell from
     the inner radius (set by the elbow-flexion limit of
-    :data:`~cpnet_lab.arm.kinematics.HUMAN_ARM`) to ``L_u + L_f``, each bound
+    :data:`~cpnet_lab.arm.HUMAN_ARM`) to ``L_u + L_f``, each bound
     widened by ``tolerance``; with ``use_ik`` also position IK
-    (:func:`cpnet_lab.arm.kinematics.solve_ik`, from q = 0, within all joint limits)
+    (:func:`cpnet_lab.arm.solve_ik`, from q = 0, within all joint limits)
     must converge or leave a position residual of at most ``ik_residual``.
 
     Parameters
@@ -558,13 +558,13 @@ def arm_reachable(wrist, use_ik: bool = True, tolerance: float = 1e-6,
                          f"{given.shape}")
     wrist = given.reshape(-1, 3)
     upper, fore = _arm_lengths()
-    elbow = kinematics.HUMAN_ARM.joints[2]
+    elbow = arm.HUMAN_ARM.joints[2]
     inner_angle = np.pi - float(elbow.upper)  # largest flexion leaves this angle between the segments
     inner = np.sqrt(upper ** 2 + fore ** 2 - 2 * upper * fore * np.cos(inner_angle))
     distance = np.linalg.norm(wrist, axis=1)
     ok = (distance <= upper + fore + tolerance) & (distance >= inner - tolerance)
     if use_ik and ok.any():
-        result = kinematics.solve_ik(kinematics.HUMAN_ARM, wrist, q0=np.zeros(kinematics.HUMAN_ARM.nq),
+        result = arm.solve_ik(arm.HUMAN_ARM, wrist, q0=np.zeros(arm.HUMAN_ARM.nq),
                                      tol=1e-4, seed=0)
         # near full extension (D0 itself is a singular, fully stretched pose) damped least squares
         # can stall a fraction of a millimetre short; ik_residual (1 mm) is far below the Kinect's error

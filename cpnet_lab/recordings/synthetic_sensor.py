@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cpnet_lab.arm import kinematics
+from cpnet_lab import arm
 from cpnet_lab.recordings import readers as recording
 
 __all__ = ["FPS", "DEFAULT_TARGET", "KinectPlacement", "KinectNoise", "NO_NOISE", "rest_wrist"]
@@ -143,7 +143,7 @@ _PARENT = (None, 0, 1, 2, 2, 4, 5, 6, 7, 8, 7, 2, 11, 12, 13, 14, 15, 14, 0, 18,
 
 
 def _arm_lengths():
-    return kinematics.UPPER_ARM_LENGTH, kinematics.FOREARM_LENGTH
+    return arm.UPPER_ARM_LENGTH, arm.FOREARM_LENGTH
 
 
 def rest_wrist() -> np.ndarray:
@@ -179,7 +179,7 @@ def _skeleton(wrist):
     elbow = _elbow(wrist)
     forearm = wrist - elbow
     forearm /= np.maximum(np.linalg.norm(forearm, axis=1), 1e-12)[:, None]
-    hand = kinematics.HAND_LENGTH
+    hand = arm.HAND_LENGTH
     index = {name: j for j, name in enumerate(recording.AZURE_JOINT_NAMES)}
     joints[:, index["ELBOW_RIGHT"]] = elbow
     joints[:, index["WRIST_RIGHT"]] = wrist
