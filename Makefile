@@ -87,8 +87,10 @@ lock:
 
 test: unit notebooks browser-notice
 
+# UNIT_ARGS passes pytest options, e.g. UNIT_ARGS='-m "not slow"' (CI on the other Pythons).
+UNIT_ARGS ?=
 unit: $(STAMP)
-	$(BIN)/python -m pytest tests cpnet_lab
+	$(BIN)/python -m pytest tests cpnet_lab $(UNIT_ARGS)
 
 # tests/browser/ is collected only when CPNET_LAB_BROWSER=1 (see tests/browser/conftest.py).
 browser-notice:

@@ -288,6 +288,7 @@ def two_recordings(monkeypatch):
     return short
 
 
+@pytest.mark.slow
 def test_simulated_set_follows_the_data_set(simulated_set):
     rec = simulated_set
     assert isinstance(rec, RecordedSet) and rec.source == "simulated"
@@ -304,6 +305,7 @@ def test_simulated_set_follows_the_data_set(simulated_set):
     assert rec.frame().loc[dataset.NAMES[0], "rank"] == 1
 
 
+@pytest.mark.slow
 def test_simulated_set_is_seeded(simulated_set, two_recordings):
     again = recorded_trajectories("simulated")
     np.testing.assert_array_equal(again.trajectories, simulated_set.trajectories[:2])
@@ -311,6 +313,7 @@ def test_simulated_set_is_seeded(simulated_set, two_recordings):
     assert other.patterns == again.patterns and not np.array_equal(other.trajectories, again.trajectories)
 
 
+@pytest.mark.slow
 def test_auto_falls_back_without_scores_file(tmp_path, two_recordings):
     rec = recorded_trajectories("auto", directory=tmp_path)
     assert rec.source == "simulated" and str(tmp_path) in rec.note and len(rec.names) == 2

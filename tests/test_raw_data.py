@@ -52,6 +52,7 @@ def test_fig4_recordings_encode_to_table1_rows():
     assert table["trajectory"].tolist() == ["T1", "T1", "T3", "T3", "T2", "T2"]
 
 
+@pytest.mark.slow
 def test_script_regenerates_the_files_byte_for_byte(tmp_path):
     digests = _script().build(tmp_path)
     assert digests == _manifest()

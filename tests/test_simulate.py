@@ -55,6 +55,7 @@ def test_noise_model_is_within_the_papers_error():
     assert simulate.NO_NOISE.rms_error() == 0.0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("code", ["000000111", "111110000", "111111111"])
 def test_requested_pattern_is_guaranteed_and_deterministic(code):
     first = simulate.simulate_reach(code, seed=11)
@@ -96,6 +97,7 @@ def test_noise_free_plan_is_reachable_and_starts_at_rest():
 SAMPLE = [encoding.pattern_to_string(p) for p in encoding.all_patterns()[make_rng(3).choice(512, 12, replace=False)]]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("code", SAMPLE + ["000010000", "111101111", "010000000", "011111111", "010101011"])
 def test_round_trip_on_a_seeded_sample(code):
     """Every sampled pattern (and the slow-start / slow-finish ones) round-trips: no refusals."""
@@ -107,6 +109,7 @@ def test_round_trip_on_a_seeded_sample(code):
     assert reach.trajectory == pytest.approx(sim.trajectory)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("code", ["000010000", "111111111", "101010101"])
 def test_plan_is_detected_where_planned_and_keeps_the_protocol(code):
     plan = simulate.plan_reach(code)
@@ -143,6 +146,7 @@ def test_write_recordings_checks_names(tmp_path):
     assert (tmp_path / "t3.json").is_file() and made["t3"].pattern == "111111111"
 
 
+@pytest.mark.slow
 def test_data_raw_cannot_be_written_through_the_public_api(tmp_path, monkeypatch):
     monkeypatch.setenv("CPNET_LAB_DATA", str(tmp_path / "data"))
     raw = tmp_path / "data" / "raw"

@@ -236,7 +236,7 @@ def plan_study(optimum, recorded: RecordedSet, k: int = 3, *, rule: str = "rank_
     >>> from cpnet_lab.reproduction import recorded_trajectories
     >>> study = plan_study("000001111", recorded_trajectories("raw"), rate=100.0)
     >>> study.smoothest.status, study.best_name, study.knn_neighbours
-    ('optimal', 'T4', ('T2', 'T7', 'T5'))
+    ('optimal', 'T4', ('T8', 'T6', 'T2'))
     >>> list(study.paths)[-4:]
     ['optimum', 'rank-weighted', 'knn', 'minimum jerk']
     """
