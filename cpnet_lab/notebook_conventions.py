@@ -138,6 +138,9 @@ def check_notebook(path: Path) -> list[str]:
     except (OSError, json.JSONDecodeError) as exc:
         raise NotebookError(f"{path}: not a readable notebook ({exc})") from exc
     problems: list[str] = []
+    if nb.get("nbformat") == 4 and path.read_text(encoding="utf-8") != stored_form(nb):
+        problems.append("not stored as JupyterLab saves it (key order, cell ids, metadata): "
+                        "run python -m cpnet_lab.notebook_conventions --fix " + path.name)
     if nb.get("nbformat") != 4:
         problems.append("nbformat is not 4")
     if nb.get("metadata", {}).get("kernelspec", {}).get("name") != "python3":
@@ -231,11 +234,47 @@ def strip_before_save(model, path=None, contents_manager=None, **kwargs):
     model["content"] = notebook
 
 
+def stored_form(notebook: dict) -> str:
+    """The text JupyterLab writes for a notebook under ``make lab``: stripped, keys sorted.
+
+    Parameters
+    ----------
+    notebook : dict
+        Notebook JSON (nbformat 4).
+
+    Returns
+    -------
+    str
+        What :func:`strip_before_save` followed by the server's ``nbformat.write`` puts on disk.
+
+    Examples
+    --------
+    >>> nb = {"nbformat": 4, "nbformat_minor": 5, "metadata": {}, "cells": [
+    ...       {"id": "a1", "cell_type": "markdown", "metadata": {}, "source": "# T"}]}
+    >>> stored_form(nb).splitlines()[4]
+    '   "id": "a1",'
+    """
+    import nbformat
+
+    model = {"type": "notebook", "content": json.loads(json.dumps(notebook))}
+    strip_before_save(model)
+    text = nbformat.writes(model["content"], version=nbformat.NO_CONVERT)
+    return text if text.endswith("\n") else text + "\n"
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Check the notebooks named on the command line; exit status 1 on any violation."""
+    """Check the notebooks named on the command line (``--fix``: first rewrite each in its stored form).
+
+    Returns the exit status: 1 on any violation.
+    """
     argv = sys.argv[1:] if argv is None else argv
+    fix = "--fix" in argv
+    argv = [name for name in argv if name != "--fix"]
     status = 0
     for name in argv:
+        if fix:
+            path = Path(name)
+            path.write_text(stored_form(json.loads(path.read_text(encoding="utf-8"))), encoding="utf-8")
         for problem in check_notebook(Path(name)):
             print(f"{name}: {problem}")
             status = 1

@@ -22,11 +22,31 @@ def test_notebook_follows_conventions(notebook):
     assert check_notebook(notebook) == []
 
 
-def _write(tmp_path, cells, kernel="python3"):
+def _write(tmp_path, cells, kernel="python3", stored=True):
+    """A notebook file; ``stored=True`` writes it as JupyterLab saves it (cell ids, sorted keys)."""
+    from cpnet_lab.notebook_conventions import stored_form
+
+    cells = [{"id": f"c{k}", **cell} for k, cell in enumerate(cells)]
     nb = {"nbformat": 4, "nbformat_minor": 5, "metadata": {"kernelspec": {"name": kernel}}, "cells": cells}
     path = tmp_path / "99_x.ipynb"
-    path.write_text(json.dumps(nb))
+    # outputs and counts would be stripped by the stored form: such notebooks are written as given
+    stored = stored and kernel == "python3" and not any(c.get("outputs") or c.get("execution_count")
+                                                        for c in cells)
+    text = stored_form(nb) if stored else json.dumps(nb)
+    path.write_text(text, encoding="utf-8")
     return path
+
+
+def test_a_notebook_not_in_its_stored_form_is_reported_and_fixed(tmp_path):
+    from cpnet_lab.notebook_conventions import main
+
+    good = _write(tmp_path, [{"cell_type": "markdown", "metadata": {}, "source": "# T\n\nRun time: 1 s."}])
+    stored = good.read_text(encoding="utf-8")
+    good.write_text(json.dumps(json.loads(stored)), encoding="utf-8")     # same content, other layout
+    assert any("stored as JupyterLab saves it" in p for p in check_notebook(good))
+    main(["--fix", str(good)])
+    assert good.read_text(encoding="utf-8") == stored
+    assert not any("stored as JupyterLab saves it" in p for p in check_notebook(good))
 
 
 def _md(text):
