@@ -168,8 +168,11 @@ def test_explorer_export_shows_what_it_wrote(pages, lab):
     note = box.get_by_text("fig6_cpnet_a1-")
     note.first.wait_for()
     text = box.inner_text()
-    assert "figures/explorer/fig6_cpnet_a1-0.23_a2-0.70.png" in text
-    assert (checkout / "figures" / "explorer" / "fig6_cpnet_a1-0.23_a2-0.70.pdf").is_file()
+    from cpnet_lab.reproduction import dataset
+
+    stem = f"fig6_cpnet_a1-{dataset.ALPHA1:.2f}_a2-{dataset.ALPHA2:.2f}"    # the explorer's defaults
+    assert f"figures/explorer/{stem}.png" in text
+    assert (checkout / "figures" / "explorer" / f"{stem}.pdf").is_file()
     box.screenshot(path=str(SHOTS / "04_explorer_export.png"))
 
 
