@@ -5,7 +5,6 @@ Hang-class cases (combinatorial queries, huge tables) run under a per-case
 """
 
 import json
-import signal
 from pathlib import Path
 
 import pytest
@@ -17,16 +16,6 @@ DATA = Path(__file__).resolve().parent / "data" / "cpnet"
 DINNER = {k: v for k, v in json.loads((DATA / "dinner.json").read_text()).items() if k != "name"}
 
 
-@pytest.fixture
-def timeout():
-    """Fail a case that runs longer than 20 s (per-case alarm)."""
-    def expire(signum, frame):
-        raise TimeoutError("bad-input case hung for 20 s")
-    previous = signal.signal(signal.SIGALRM, expire)
-    signal.alarm(20)
-    yield
-    signal.alarm(0)
-    signal.signal(signal.SIGALRM, previous)
 
 
 def dinner():
@@ -92,7 +81,7 @@ CASES = [
 
 
 @pytest.mark.parametrize("call, error, text", CASES)
-def test_bad_input_raises_named_error(call, error, text, timeout):
+def test_bad_input_raises_named_error(call, error, text, time_limit):
     with pytest.raises(error) as info:
         call()
     assert isinstance(info.value, CpnetLabError)
@@ -105,7 +94,7 @@ def test_bad_input_raises_named_error(call, error, text, timeout):
     ('{"domains": {"A": [0, 1]}, "parents": {}, "cpt": {"A": [{"if": {}, "prefer": [1, 0]}]}, '
      '"incomplete": "maybe"}', "'maybe'"),
 ])
-def test_bad_json_files_name_the_file(tmp_path, body, text, timeout):
+def test_bad_json_files_name_the_file(tmp_path, body, text, time_limit):
     path = tmp_path / "bad.json"
     path.write_text(body)
     with pytest.raises(DataFileError) as info:
@@ -114,14 +103,14 @@ def test_bad_json_files_name_the_file(tmp_path, body, text, timeout):
 
 
 # ------------------------------------------------------------------ hang class
-def test_forty_parent_complete_table_is_refused_before_allocation(timeout):
+def test_forty_parent_complete_table_is_refused_before_allocation(time_limit):
     with pytest.raises(CPNetError) as info:
         wide(40, incomplete=False)
     message = str(info.value)
     assert "'C'" in message and str(2 ** 40) in message and "MAX_CPT_ROWS" in message
 
 
-def test_tight_budgets_raise_dominance_undecided_naming_them(timeout):
+def test_tight_budgets_raise_dominance_undecided_naming_them(time_limit):
     net, best, worst = hard_query()
     with pytest.raises(DominanceUndecided, match="max_visited=3"):
         net.dominates(best, worst, max_visited=3)
@@ -130,7 +119,7 @@ def test_tight_budgets_raise_dominance_undecided_naming_them(timeout):
     assert net.compare(best, worst, max_visited=3) in ("undecided", "better")
 
 
-def test_core_plus_independent_roots_answers(timeout):
+def test_core_plus_independent_roots_answers(time_limit):
     net = core_and_roots()
     best = net.optimal_outcome()
     worst = dict(best)

@@ -1,6 +1,5 @@
 """Bad-input catalogue of the planning stage: each case gives a PlanningError naming the value, or a per-code status."""
 
-import signal
 
 import numpy as np
 import pytest
@@ -14,17 +13,6 @@ POINTS = np.outer(np.linspace(0.0, 1.0, 11), TARGET)
 TRAJECTORIES = POINTS[None]
 
 
-@pytest.fixture
-def time_limit():
-    """Fail a case that runs over 20 s instead of hanging (SIGALRM)."""
-    def expired(signum, frame):
-        raise TimeoutError("bad-input case ran over 20 s")
-
-    previous = signal.signal(signal.SIGALRM, expired)
-    signal.alarm(20)
-    yield
-    signal.alarm(0)
-    signal.signal(signal.SIGALRM, previous)
 
 
 CASES = [

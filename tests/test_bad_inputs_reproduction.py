@@ -1,6 +1,5 @@
 """Bad inputs of the reproduction stage: each raises a cpnet_lab error naming the file, field or value."""
 
-import signal
 
 import pytest
 
@@ -13,16 +12,6 @@ from cpnet_lab.reproduction.sources import read_judgments, read_scores
 from cpnet_lab.validation.robustness import robustness_study
 
 
-@pytest.fixture
-def time_limit():
-    """Fail a case that runs longer than 20 s instead of hanging."""
-    def expire(signum, frame):
-        raise TimeoutError("bad-input case did not fail fast")
-    previous = signal.signal(signal.SIGALRM, expire)
-    signal.alarm(20)
-    yield
-    signal.alarm(0)
-    signal.signal(signal.SIGALRM, previous)
 
 
 @pytest.mark.parametrize("call, error, fragment", [
