@@ -27,6 +27,10 @@ class JSONLimitError(ValueError):
     """The document is valid JSON syntax but exceeds a decoder limit (nesting depth, integer digits)."""
 
 
+#: Python 3.13's json reports a comma before a closing bracket as a trailing comma, at the comma;
+#: earlier versions report the missing value or name after it.  The stream says what json.loads says.
+_TRAILING_COMMA_MESSAGES = sys.version_info >= (3, 13)
+
 def _skip(text: str, index: int) -> int:
     return _WHITESPACE.match(text, index).end()
 
@@ -62,7 +66,9 @@ def _stream_array(decoder, text: str, index: int, on_element: Callable[[int, obj
             return index + 1
         if text[index:index + 1] != ",":
             raise json.JSONDecodeError("Expecting ',' delimiter", text, index)
-        index = _skip(text, index + 1)
+        comma, index = index, _skip(text, index + 1)
+        if _TRAILING_COMMA_MESSAGES and text[index:index + 1] == "]":
+            raise json.JSONDecodeError("Illegal trailing comma before end of array", text, comma)
 
 
 def parse_streaming(text: str, key: str, on_element: Callable[[int, object], None],
@@ -137,7 +143,9 @@ def parse_streaming(text: str, key: str, on_element: Callable[[int, object], Non
             break
         if text[index:index + 1] != ",":
             raise json.JSONDecodeError("Expecting ',' delimiter", text, index)
-        index = _skip(text, index + 1)
+        comma, index = index, _skip(text, index + 1)
+        if _TRAILING_COMMA_MESSAGES and text[index:index + 1] == "}":
+            raise json.JSONDecodeError("Illegal trailing comma before end of object", text, comma)
     _expect_end(text, index + 1)
     return document, streamed
 
