@@ -8,8 +8,13 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+import signal  # noqa: E402
+
 import matplotlib.pyplot as plt  # noqa: E402
 import pytest  # noqa: E402
+
+#: Seconds a bad-input case may take before it counts as a hang.
+CASE_LIMIT_S = 20
 
 
 @pytest.fixture(autouse=True)
@@ -25,3 +30,16 @@ def rng():
     from cpnet_lab.rng import make_rng
 
     return make_rng(0)
+
+
+@pytest.fixture
+def time_limit():
+    """Fail a case that runs longer than :data:`CASE_LIMIT_S` instead of hanging the suite (SIGALRM)."""
+    def expire(signum, frame):
+        raise TimeoutError(f"bad-input case did not answer within {CASE_LIMIT_S} s")
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.alarm(CASE_LIMIT_S)
+    yield
+    signal.alarm(0)
+    signal.signal(signal.SIGALRM, previous)
