@@ -6,7 +6,6 @@ fail fast, not hang or recurse).
 """
 
 import json
-import signal
 from pathlib import Path
 
 import numpy as np
@@ -16,7 +15,6 @@ from cpnet_lab import recordings
 from cpnet_lab.errors import CpnetLabError, EncodingError, InputError, RecordingError
 
 DATA = Path(__file__).parent / "data" / "recordings"
-LIMIT_S = 20                                             # per case; the slowest case takes < 1 s
 
 
 def _file(folder: Path, name: str, text: str) -> Path:
@@ -321,17 +319,6 @@ def _tracked(folder: Path, word: str) -> Path:
     return _file(folder, f"tracked_{word}.csv", "\n".join(rows) + "\n")
 
 
-@pytest.fixture
-def time_limit():
-    """Fail a case that runs longer than LIMIT_S (SIGALRM; the tests run in the main thread)."""
-    def expired(signum, frame):
-        raise TimeoutError(f"bad-input case ran longer than {LIMIT_S} s")
-
-    previous = signal.signal(signal.SIGALRM, expired)
-    signal.alarm(LIMIT_S)
-    yield
-    signal.alarm(0)
-    signal.signal(signal.SIGALRM, previous)
 
 
 @pytest.mark.parametrize("call, error, message", [pytest.param(*case[1:], id=case[0]) for case in CASES])
