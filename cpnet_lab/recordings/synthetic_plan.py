@@ -13,6 +13,7 @@ Examples
 
 from __future__ import annotations
 
+import inspect
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,6 +23,7 @@ from cpnet_lab.errors import InputError
 from cpnet_lab.recordings import encoding
 from cpnet_lab.recordings import preprocessing
 from cpnet_lab.recordings import readers as recording
+from cpnet_lab.recordings import segmentation
 from cpnet_lab.recordings.synthetic_robustness import FULL_GRID, margin_under
 from cpnet_lab.recordings.synthetic_sensor import DEFAULT_TARGET, FPS, KinectPlacement, _arm_lengths, rest_wrist
 
@@ -33,6 +35,20 @@ __all__ = ["ReachPlan", "EDGE_PROFILES", "SUBMOVEMENTS", "ROBUST_PLAN_MARGIN", "
 #: j! / (j - d)! for derivative d (rows) of the power u^j (columns), j = 0..5.
 _FALLING = np.array([[float(np.prod(np.arange(j - d + 1, j + 1))) if j >= d else 0.0 for j in range(6)]
                      for d in range(5)])
+
+
+#: Exponents of the five derivatives (rows) of u^0 .. u^5 (columns); negative where the term vanishes.
+_EXPONENTS = np.arange(6)[None, :] - np.arange(5)[:, None]
+
+
+def _power_rows(u: np.ndarray) -> np.ndarray:
+    """Derivatives 0..4 of the powers ``u**0 .. u**5``: shape (5, len(u), 6)."""
+    powers = u[None, :, None] ** np.maximum(_EXPONENTS, 0)[:, None, :]
+    return np.where(_EXPONENTS[:, None, :] >= 0, _FALLING[:, None, :] * powers, 0.0)
+
+
+#: :func:`_power_rows` at u = 0, shape (5, 6): the rows of every piece's start.
+_AT_ZERO = _power_rows(np.zeros(1))[:, 0]
 
 
 def minimum_jerk_through(knot_times, knot_points, start_velocity=None, end_velocity=None):
@@ -69,35 +85,28 @@ def minimum_jerk_through(knot_times, knot_points, start_velocity=None, end_veloc
     m = t.shape[0] - 1
     h = np.diff(t)
 
-    def row(u, derivative):
-        powers = np.arange(6) - derivative
-        return np.where(powers >= 0, _FALLING[derivative] * float(u) ** np.maximum(powers, 0), 0.0)
-
+    # the rows of the system: derivative d (0..4) of the six powers at u = 0 and at the end u = h_k
+    # of every piece, computed once for all pieces
+    at_zero = _AT_ZERO                                 # (5, 6)
+    at_end = _power_rows(h)                            # (5, m, 6)
     a = np.zeros((6 * m, 6 * m))
     b = np.zeros((6 * m, p.shape[1]))
-    r = 0
     ends = [np.zeros(p.shape[1]) if v is None else np.asarray(v, dtype=float).reshape(p.shape[1])
             for v in (start_velocity, end_velocity)]
     for d in range(3):  # start: position, velocity (zero = at rest), zero acceleration
-        a[r, 0:6] = row(0.0, d)
-        b[r] = p[0] if d == 0 else (ends[0] if d == 1 else 0.0)
-        r += 1
+        a[d, 0:6] = at_zero[d]
+        b[d] = p[0] if d == 0 else (ends[0] if d == 1 else 0.0)
     for d in range(3):  # end likewise
-        a[r, 6 * (m - 1):6 * m] = row(h[-1], d)
-        b[r] = p[-1] if d == 0 else (ends[1] if d == 1 else 0.0)
-        r += 1
-    for i in range(1, m):
+        a[3 + d, 6 * (m - 1):6 * m] = at_end[d, m - 1]
+        b[3 + d] = p[-1] if d == 0 else (ends[1] if d == 1 else 0.0)
+    for i in range(1, m):  # interior knot i: both pieces pass p[i], derivatives 1-4 continuous
+        r = 6 + 6 * (i - 1)
         left, right = slice(6 * (i - 1), 6 * i), slice(6 * i, 6 * (i + 1))
-        a[r, left] = row(h[i - 1], 0)
-        b[r] = p[i]
-        r += 1
-        a[r, right] = row(0.0, 0)
-        b[r] = p[i]
-        r += 1
-        for d in range(1, 5):
-            a[r, left] = row(h[i - 1], d)
-            a[r, right] = -row(0.0, d)
-            r += 1
+        a[r, left] = at_end[0, i - 1]
+        a[r + 1, right] = at_zero[0]
+        b[r] = b[r + 1] = p[i]
+        a[r + 2:r + 6, left] = at_end[1:, i - 1]
+        a[r + 2:r + 6, right] = -at_zero[1:]
     coefficients = np.linalg.solve(a, b).reshape(m, 6, p.shape[1])
 
     def evaluate(times):
@@ -169,14 +178,40 @@ def _inside_reach(wrist: np.ndarray) -> np.ndarray:
     return wrist * scale[:, None]
 
 
-def _detected(times, wrist, placement, options):
-    """The default chain's reach segment of a noise-free shoulder-frame wrist path."""
-    frame = _frames_from_positions(times, placement.to_camera(wrist))
-    return recording.segment_reach(recording.drop_untracked(frame),
-                                   **{k: options[k] for k in _SEGMENT_OPTIONS if k in options})
+def _detected(times, wrist, placement, options, speed=None):
+    """The default chain's reach segment of a noise-free shoulder-frame wrist path.
+
+    Every frame of a plan is tracked, so :func:`~cpnet_lab.recordings.segmentation.segment_reach`
+    reduces to its threshold rule on the smoothed speed; it runs here on the arrays (the planner
+    asks thousands of times, at several thresholds for the same path: ``speed``, from
+    :func:`_plan_speed`, can be passed in) and falls back to the frame-level call, for its error,
+    when no run is found. :func:`plan_reach` validates the options once through the frame-level call.
+    """
+    settings = {**_SEGMENT_DEFAULTS, **{k: options[k] for k in _SEGMENT_OPTIONS if k in options}}
+    if speed is None:
+        speed = _plan_speed(times, wrist, placement, options)
+    peak = float(speed.max())
+    threshold = max(settings["speed_threshold"], settings["speed_fraction"] * peak)
+    runs = segmentation._runs(speed > threshold, settings["min_moving_frames"])
+    if not runs:
+        frame = _frames_from_positions(times, placement.to_camera(wrist))
+        return recording.segment_reach(frame, **{k: options[k] for k in _SEGMENT_OPTIONS if k in options})
+    start, end = int(runs[0][0]), int(runs[-1][1])
+    return segmentation.ReachSegment(start, end, float(times[start] - times[0]), float(times[end] - times[0]),
+                                     threshold, peak)
+
+
+def _plan_speed(times, wrist, placement, options):
+    """The chain's smoothed wrist speed (m/s) of a noise-free plan, shape (n,)."""
+    radius = options.get("smoothing_radius", _SEGMENT_DEFAULTS["smoothing_radius"])
+    return segmentation.wrist_speed(times - times[0], placement.to_camera(wrist), radius)
 
 
 _SEGMENT_OPTIONS = ("speed_threshold", "speed_fraction", "min_moving_frames", "smoothing_radius")
+#: segment_reach's defaults, read from its signature so the two cannot drift apart.
+_SEGMENT_DEFAULTS = {name: parameter.default
+                     for name, parameter in inspect.signature(segmentation.segment_reach).parameters.items()
+                     if name in _SEGMENT_OPTIONS}
 
 
 def _solve_monotone(detect, want_frame, low, high, increasing, rounds=20):
@@ -395,6 +430,10 @@ def plan_reach(pattern, target=DEFAULT_TARGET, duration: float = 3.2, rest_befor
     end_frame = start_frame + int(round(duration * FPS))
     times = np.arange(end_frame + int(round(rest_after * FPS)) + 1) / FPS
     start_t, end_t = float(times[start_frame]), float(times[end_frame])
+    # the chain's segmentation options are checked once here, by the frame-level call (the planner's
+    # thousands of detections run on the arrays, see _detected)
+    recording.segment_reach(_frames_from_positions(times, placement.to_camera(d0 + base(times - start_t))),
+                            **{k: options[k] for k in _SEGMENT_OPTIONS if k in options})
     fractions = np.arange(1, 10) / 10
     want = np.where(bits == 1, 1.0, -1.0)
     instants = start_t + fractions * (end_t - start_t)
@@ -439,14 +478,33 @@ def _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame
     # the solved-for quantity: onset/offset knot shift (brisk, s) or onset/offset duration (submovement, s)
     on_x, off_x = (0.25 if sub_on else 0.1), (0.25 if sub_off else -0.1)
 
+    # Bisection asks for the same pieces and paths many times (the onset is fixed while the offset is
+    # solved for, and each try is detected at several thresholds): each minimum-jerk piece is
+    # evaluated on the frame times once, each path's smoothed speed computed once.
+    evaluated, paths = {}, {}
+
+    def piece(knot_times, knot_points, start_velocity=None, end_velocity=None):
+        key = tuple(None if v is None else np.asarray(v, dtype=float).tobytes()
+                    for v in (knot_times, knot_points, start_velocity, end_velocity))
+        if key not in evaluated:
+            evaluated[key] = minimum_jerk_through(knot_times, knot_points, start_velocity, end_velocity)(times)
+        return evaluated[key]
+
     def path_of(on_x, off_x, via_r):
+        key = (on_x, off_x, np.asarray(via_r, dtype=float).tobytes())
+        if key not in paths:
+            knots_t, knots_p, wrist = build_path(on_x, off_x, via_r)
+            paths[key] = (knots_t, knots_p, wrist, _plan_speed(times, wrist, placement, options))
+        return paths[key]
+
+    def build_path(on_x, off_x, via_r):
         via = directions * np.maximum(via_r, 0.0)[:, None]
         pieces, knots_t, knots_p = [], [], []
         if sub_on:
             v_start = onset[1] * (via[1] - via[0]) / (instants[1] - instants[0])
             t_start, p_start = instants[0], via[0]
-            pieces.append((times <= t_start, minimum_jerk_through([t_start - on_x, t_start], [np.zeros(3), p_start],
-                                                                  end_velocity=v_start)))
+            pieces.append((times <= t_start, piece([t_start - on_x, t_start], [np.zeros(3), p_start],
+                                                   end_velocity=v_start)))
             body_t, body_p = list(instants), list(via)
             knots_t += [t_start - on_x]
             knots_p += [np.zeros(3)]
@@ -454,15 +512,15 @@ def _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame
             edge_speed, lead = onset[1], onset[2]
             v_start = edge_speed * directions[0]
             t_start, p_start = start_t + on_x, 0.5 * lead * v_start
-            pieces.append((times <= t_start, minimum_jerk_through([t_start - lead, t_start], [np.zeros(3), p_start],
-                                                                  end_velocity=v_start)))
+            pieces.append((times <= t_start, piece([t_start - lead, t_start], [np.zeros(3), p_start],
+                                                   end_velocity=v_start)))
             body_t, body_p = [t_start, *instants], [p_start, *via]
             knots_t += [t_start - lead]
             knots_p += [np.zeros(3)]
         if sub_off:
             v_end = offset[1] * (via[-1] - via[-2]) / (instants[-1] - instants[-2])
             t_end = instants[-1]
-            tail = minimum_jerk_through([t_end, t_end + off_x], [via[-1], goal], start_velocity=v_end)
+            tail = piece([t_end, t_end + off_x], [via[-1], goal], start_velocity=v_end)
             last_t = t_end + off_x
         else:
             edge_speed, lag = offset[1], offset[2]
@@ -470,11 +528,10 @@ def _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame
             v_end = edge_speed * approach
             t_end, p_end = end_t + off_x, goal - 0.5 * lag * v_end
             body_t, body_p = [*body_t, t_end], [*body_p, p_end]
-            tail = minimum_jerk_through([t_end, t_end + lag], [p_end, goal], start_velocity=v_end)
+            tail = piece([t_end, t_end + lag], [p_end, goal], start_velocity=v_end)
             last_t = t_end + lag
-        body = minimum_jerk_through(np.array(body_t), np.vstack(body_p), v_start, v_end)
-        path = np.where(pieces[0][0][:, None], pieces[0][1](times),
-                        np.where((times >= t_end)[:, None], tail(times), body(times)))
+        body = piece(np.array(body_t), np.vstack(body_p), v_start, v_end)
+        path = np.where(pieces[0][0][:, None], pieces[0][1], np.where((times >= t_end)[:, None], tail, body))
         knots_t = np.array([*knots_t, *body_t, last_t])
         knots_p = np.vstack([*knots_p, *body_p, goal])
         return knots_t, knots_p, _inside_reach(d0 + path)
@@ -483,10 +540,12 @@ def _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame
         return options if threshold is None else {**options, "speed_threshold": threshold}
 
     def start_of(x, threshold):
-        return _detected(times, path_of(x, off_x, via_r)[2], placement, at(threshold)).start
+        _, _, wrist, speed = path_of(x, off_x, via_r)
+        return _detected(times, wrist, placement, at(threshold), speed).start
 
     def end_of(x, threshold):
-        return _detected(times, path_of(on_x, x, via_r)[2], placement, at(threshold)).end
+        _, _, wrist, speed = path_of(on_x, x, via_r)
+        return _detected(times, wrist, placement, at(threshold), speed).end
 
     best = None
     for _ in range(iterations):
@@ -500,7 +559,7 @@ def _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame
         else:
             off_x, _ = _solve_centred(end_of, end_frame, max(-0.25, instants[-1] - end_t + 0.05), 0.15,
                                        increasing=True, band=band)
-        knots_t, knots_p, wrist = path_of(on_x, off_x, via_r)
+        knots_t, knots_p, wrist, _ = path_of(on_x, off_x, via_r)
         processed = _pipeline(_frames_from_positions(times, placement.to_camera(wrist)), options)
         trajectory = processed.trajectory
         reach_len = float(np.linalg.norm(trajectory[-1]))
