@@ -27,6 +27,7 @@ __all__ = [
     "data_dir",
     "raw_dir",
     "derived_dir",
+    "real_dir",
     "figures_dir",
     "notebooks_dir",
     "build_dir",
@@ -90,6 +91,21 @@ def raw_dir() -> Path:
 def derived_dir() -> Path:
     """Return ``data/derived/``: tables and trajectories computed by the notebooks."""
     return data_dir() / "derived"
+
+
+def real_dir() -> Path:
+    """Return ``data/real/`` of the checkout: real recordings vendored with their licences.
+
+    Unlike :func:`raw_dir` it is not moved by ``CPNET_LAB_DATA``: these files
+    ship with the repository (tests and examples read them), whatever data a
+    user points the series at.
+
+    Examples
+    --------
+    >>> (real_dir() / "pyomeca" / "markers_analogs.c3d").is_file()
+    True
+    """
+    return project_root() / "data" / "real"
 
 
 def figures_dir() -> Path:

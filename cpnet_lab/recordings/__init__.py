@@ -1,7 +1,8 @@
-"""Stage 2 (paper §2.3, Alg. 1, Fig. 5, Table 1): Kinect readers, segmentation, the eq. (6) filter, 11-point resampling, the Fig. 5 encoding, and the synthetic-recording generator.
+"""Stage 2 (paper §2.3, Alg. 1, Fig. 5, Table 1): Kinect and motion-capture readers, segmentation, the eq. (6) filter, 11-point resampling, the Fig. 5 encoding, and the synthetic-recording generator.
 
 Modules, in the order data flow through them: ``tidy`` (the frame table every reader returns),
-``jsonstream``, ``azure`` and ``csv_readers`` (the formats), ``readers`` (:func:`read_recording`),
+``jsonstream``, ``azure`` and ``csv_readers`` (the Kinect formats), ``mocap``, ``c3d_files``,
+``trc`` and ``vicon_csv`` (the motion-capture formats and their lab axes), ``readers`` (:func:`read_recording`),
 ``filtering`` (eq. 6), ``segmentation`` (Alg. 1, the reach, D0), ``resampling`` (11 points),
 ``preprocessing`` (the one-call chain), ``encoding`` (Fig. 5, Table 1), ``raw`` (data/raw) and
 ``simulate`` (the synthetic recordings).
@@ -9,9 +10,11 @@ Modules, in the order data flow through them: ``tidy`` (the frame table every re
 
 from __future__ import annotations
 
-from cpnet_lab.recordings import tidy, azure, csv_readers, readers, segmentation
+from cpnet_lab.recordings import tidy, azure, csv_readers, mocap, c3d_files, trc, vicon_csv, readers, segmentation
+from cpnet_lab.recordings.mocap import kinect_from_lab
 from cpnet_lab.recordings.readers import (
     AZURE_JOINT_NAMES, KINECT_V2_JOINT_TYPES, AZURE_TO_KINECT, ARM_FROM_KINECT, COLUMNS, FORMATS,
+    MOCAP_FORMATS, detect_format, read_c3d, read_trc, read_vicon_csv, write_c3d, write_trc,
     read_azure_json, read_azure_document, read_kinect_v2_csv, read_xyz_csv, read_recording,
     drop_untracked, wrist_speed, ReachSegment, segment_reach, check_gaps, rest_pose,
     relative_to_rest, arm_frames,
@@ -43,4 +46,4 @@ from cpnet_lab.recordings.simulate import (
     minimum_jerk_through, plan_reach, arm_reachable, simulate_reach, write_recordings, sha256,
 )
 
-__all__ = ['tidy', 'azure', 'csv_readers', 'readers', 'segmentation', 'filtering', 'resampling', 'preprocessing', 'encoding', 'simulate', 'raw', 'raw_recording', 'raw_notice', 'AZURE_JOINT_NAMES', 'KINECT_V2_JOINT_TYPES', 'AZURE_TO_KINECT', 'ARM_FROM_KINECT', 'COLUMNS', 'FORMATS', 'read_azure_json', 'read_azure_document', 'read_kinect_v2_csv', 'read_xyz_csv', 'read_recording', 'drop_untracked', 'wrist_speed', 'ReachSegment', 'segment_reach', 'check_gaps', 'rest_pose', 'relative_to_rest', 'arm_frames', 'FILTERS', 'mean_filter', 'median_filter', 'apply_filter', 'N_POINTS', 'RESAMPLING', 'resample', 'resample_times', 'ProcessedReach', 'process_frame', 'process_recording', 'load_trajectory', 'trajectories_by_choice', 'plot_wrist_motion', 'plot_filters', 'plot_trajectories', 'N_BITS', 'ORIGIN_TOLERANCE', 'PAPER_PATTERNS', 'PAPER_RANKING', 'PAPER_TABLE1', 'check_trajectory', 'reference_line', 'point_profile', 'encode', 'encoding_margins', 'pattern_to_string', 'string_to_pattern', 'all_patterns', 'track_data_table', 'paper_table1', 'table1_codes', 'choice_table', 'plot_point_profile', 'FPS', 'KinectPlacement', 'KinectNoise', 'DEFAULT_TARGET', 'ReachPlan', 'SimulatedRecording', 'minimum_jerk_through', 'plan_reach', 'arm_reachable', 'simulate_reach', 'write_recordings', 'sha256']
+__all__ = ['tidy', 'azure', 'csv_readers', 'mocap', 'c3d_files', 'trc', 'vicon_csv', 'readers', 'segmentation', 'filtering', 'resampling', 'preprocessing', 'encoding', 'simulate', 'raw', 'raw_recording', 'raw_notice', 'AZURE_JOINT_NAMES', 'KINECT_V2_JOINT_TYPES', 'AZURE_TO_KINECT', 'ARM_FROM_KINECT', 'COLUMNS', 'FORMATS', 'MOCAP_FORMATS', 'detect_format', 'kinect_from_lab', 'read_c3d', 'read_trc', 'read_vicon_csv', 'write_c3d', 'write_trc', 'read_azure_json', 'read_azure_document', 'read_kinect_v2_csv', 'read_xyz_csv', 'read_recording', 'drop_untracked', 'wrist_speed', 'ReachSegment', 'segment_reach', 'check_gaps', 'rest_pose', 'relative_to_rest', 'arm_frames', 'FILTERS', 'mean_filter', 'median_filter', 'apply_filter', 'N_POINTS', 'RESAMPLING', 'resample', 'resample_times', 'ProcessedReach', 'process_frame', 'process_recording', 'load_trajectory', 'trajectories_by_choice', 'plot_wrist_motion', 'plot_filters', 'plot_trajectories', 'N_BITS', 'ORIGIN_TOLERANCE', 'PAPER_PATTERNS', 'PAPER_RANKING', 'PAPER_TABLE1', 'check_trajectory', 'reference_line', 'point_profile', 'encode', 'encoding_margins', 'pattern_to_string', 'string_to_pattern', 'all_patterns', 'track_data_table', 'paper_table1', 'table1_codes', 'choice_table', 'plot_point_profile', 'FPS', 'KinectPlacement', 'KinectNoise', 'DEFAULT_TARGET', 'ReachPlan', 'SimulatedRecording', 'minimum_jerk_through', 'plan_reach', 'arm_reachable', 'simulate_reach', 'write_recordings', 'sha256']

@@ -99,7 +99,7 @@ class ProcessedReach:
 def process_frame(recording: pd.DataFrame, *, filter: str = "mean", radius: int = 3,
                   resampling_method: str = "time", n_points: int = resampling.N_POINTS,
                   speed_threshold: float = 0.05, speed_fraction: float = 0.05,
-                  min_moving_frames: int = 5, smoothing_radius: int = 7,
+                  min_moving_frames: int = 5, smoothing_radius: int = 7, reach: str = "auto",
                   rest_window_s: float = 0.5, max_gap_s: float | None = 0.3,
                   d0=None, min_target_distance: float = 0.05) -> ProcessedReach:
     """Run the §2.3 chain on a recording DataFrame, keeping every intermediate.
@@ -110,7 +110,7 @@ def process_frame(recording: pd.DataFrame, *, filter: str = "mean", radius: int 
         A reader's output (columns ``t, x, y, z, tracked``; s, m, paper's Kinect frame).
         Not modified.
     filter, radius, resampling_method, n_points, speed_threshold, speed_fraction,
-    min_moving_frames, smoothing_radius, rest_window_s, max_gap_s, d0, min_target_distance
+    min_moving_frames, smoothing_radius, reach, rest_window_s, max_gap_s, d0, min_target_distance
         See :func:`process_recording`.
 
     Returns
@@ -130,14 +130,14 @@ def process_frame(recording: pd.DataFrame, *, filter: str = "mean", radius: int 
         d0 = as_float_array(d0, f"{source}: d0 (rest position in the camera frame, m)", shape=(3,))
     options = dict(filter=filter, radius=radius, resampling_method=resampling_method, n_points=n_points,
                    speed_threshold=speed_threshold, speed_fraction=speed_fraction,
-                   min_moving_frames=min_moving_frames, smoothing_radius=smoothing_radius,
+                   min_moving_frames=min_moving_frames, smoothing_radius=smoothing_radius, reach=reach,
                    rest_window_s=rest_window_s, max_gap_s=max_gap_s, d0=d0,
                    min_target_distance=min_target_distance)
     tracked = drop_untracked(recording)
     if len(tracked) < n_points:
         raise RecordingError(f"{source}: only {len(tracked)} tracked frames; at least {n_points} are "
                              f"needed for an {n_points}-point trajectory")
-    segment = segment_reach(tracked, speed_threshold, speed_fraction, min_moving_frames, smoothing_radius)
+    segment = segment_reach(tracked, speed_threshold, speed_fraction, min_moving_frames, smoothing_radius, reach)
     n_reach = segment.end - segment.start + 1
     if n_reach < n_points:
         raise RecordingError(f"{source}: the reach spans only {n_reach} tracked frames "
@@ -178,6 +178,7 @@ def _check_values(source, filter, radius, resampling_method, n_points, min_targe
 
 
 def process_recording(path, *, format: str = "auto", reader_options: dict | None = None,
+                      marker: str | None = None, up: str | None = None, forward: str | None = None,
                       **options) -> ProcessedReach:
     """Read a recording and run the whole §2.3 chain, keeping every intermediate.
 
@@ -189,6 +190,11 @@ def process_recording(path, *, format: str = "auto", reader_options: dict | None
         See :func:`read_recording`.
     reader_options : dict, optional
         Passed to the reader (``joint``, ``body``, ``units``, ...).
+    marker, up, forward : str, optional
+        Motion-capture files only (C3D, TRC, Vicon CSV): the wrist marker and the lab axes
+        (see :func:`~cpnet_lab.recordings.mocap.kinect_from_lab`); None leaves the reader's
+        default (the one ``*WRIST`` label, ``up="+z"``, ``forward="+x"``).  Given for a Kinect
+        recording they are an InputError.
     filter : {"mean", "median", "none"}, optional
         Eq. (6) mean (default) or median filter.
     radius : int, optional
@@ -197,6 +203,10 @@ def process_recording(path, *, format: str = "auto", reader_options: dict | None
         How the 11 points are spaced (default uniform in time).
     speed_threshold, speed_fraction, min_moving_frames, smoothing_radius
         See :func:`segment_reach`.
+    reach : {"auto", "span", "first"}, optional
+        Which movements make the reach (:func:`segment_reach`); ``"auto"``: the first movement from
+        rest of a motion-capture trial, the whole span of a Kinect recording.  The span taken is
+        ``result.segment`` (``result.segment.describe()``).
     rest_window_s : float, optional
         See :func:`rest_pose`.
     max_gap_s : float or None, optional
@@ -225,24 +235,41 @@ def process_recording(path, *, format: str = "auto", reader_options: dict | None
     >>> reach = process_recording(path)
     >>> reach.segment.start, reach.segment.end, reach.d0.tolist(), reach.trajectory.shape
     (17, 58, [-0.2, -0.1, 2.5], (11, 3))
+
+    A real lab trial (reach, grasp, lift, return) is cut at its first reach:
+
+    >>> from cpnet_lab import paths
+    >>> trial = process_recording(paths.real_dir() / "pyomeca/markers_analogs.c3d", up="+z", forward="-x")
+    >>> trial.segment.describe()
+    'first movement of 3: 0.350–1.430 s (frames 35–143), threshold 0.071 m/s, peak 1.43 m/s'
     """
     _check_chain_options(path, options)
     if reader_options is not None and not isinstance(reader_options, dict):
         raise InputError(f"{path}: reader_options must be a dict of reader keywords, got "
                          f"{type(reader_options).__name__}")
-    frames_read = read_recording(path, format=format, **(reader_options or {}))
+    reader_options = dict(reader_options or {})
+    for name, value in (("marker", marker), ("up", up), ("forward", forward)):
+        if value is not None:
+            if name in reader_options:
+                raise InputError(f"{path}: {name} given twice, as {name}= and in reader_options")
+            reader_options[name] = value
+    frames_read = read_recording(path, format=format, **reader_options)
     return process_frame(frames_read, **options)
+
+
+#: Keywords of :func:`process_recording` that go to the reader, not to :func:`process_frame`.
+_READING = ("format", "reader_options", "marker", "up", "forward")
 
 
 def _check_chain_options(path, options: dict) -> None:
     """Raise InputError naming any keyword that :func:`process_frame` does not take."""
     allowed = [name for name, parameter in inspect.signature(process_frame).parameters.items()
                if parameter.kind is inspect.Parameter.KEYWORD_ONLY]
-    unknown = sorted(set(options) - set(allowed))
+    unknown = sorted(set(options) - set(allowed) - set(_READING))
     if unknown:
         hint = " ('resampling' is spelled resampling_method)" if "resampling" in unknown else ""
         raise InputError(f"{path}: unknown option(s) {unknown}{hint}; allowed: format, reader_options, "
-                         f"{', '.join(allowed)}")
+                         f"{', '.join(allowed)}, {', '.join(_READING[2:])}")
 
 
 def load_trajectory(path, **options) -> np.ndarray:
@@ -256,8 +283,8 @@ def load_trajectory(path, **options) -> np.ndarray:
     path : str or pathlib.Path
         The recording.
     **options
-        Every keyword of :func:`process_recording` (``format``, ``reader_options``,
-        ``filter``, ``radius``, ``resampling_method``, ...); any other is an
+        Every keyword of :func:`process_recording` (``format``, ``reader_options``, ``marker``,
+        ``up``, ``forward``, ``filter``, ``radius``, ``resampling_method``, ``reach``, ...); any other is an
         :class:`~cpnet_lab.errors.InputError` listing the allowed ones.
 
     Returns

@@ -34,8 +34,11 @@ from cpnet_lab.errors import InputError, RecordingError
 from cpnet_lab.recordings.filtering import mean_filter
 from cpnet_lab.recordings.tidy import COLUMNS
 
-__all__ = ["drop_untracked", "wrist_speed", "ReachSegment", "segment_reach", "check_gaps", "rest_pose",
+__all__ = ["REACH_RULES", "drop_untracked", "wrist_speed", "ReachSegment", "segment_reach", "check_gaps", "rest_pose",
            "relative_to_rest", "ERRATA"]
+
+#: ``reach=`` rules of :func:`segment_reach`.
+REACH_RULES = ("auto", "span", "first")
 
 #: Below this peak wrist speed (m/s) a recording holds no reach a person makes (they peak near 0.5–2 m/s).
 _SLOW_PEAK_M_S = 0.1
@@ -124,7 +127,11 @@ class ReachSegment:
     threshold : float
         Speed threshold used, m/s.
     peak_speed : float
-        Largest smoothed wrist speed, m/s.
+        Largest smoothed wrist speed, m/s (of the whole recording).
+    rule : str
+        ``"span"`` (first start to last end) or ``"first"`` (the first movement from rest).
+    movements : int
+        Runs above the threshold found in the recording (movements separated by a dip).
     """
 
     start: int
@@ -133,6 +140,25 @@ class ReachSegment:
     end_time: float
     threshold: float
     peak_speed: float
+    rule: str = "span"
+    movements: int = 1
+
+    def describe(self) -> str:
+        """One line saying which span was taken, e.g. for a report.
+
+        Returns
+        -------
+        str
+
+        Examples
+        --------
+        >>> ReachSegment(34, 145, 0.34, 1.45, 0.05, 1.43, "first", 3).describe()
+        'first movement of 3: 0.340–1.450 s (frames 34–145), threshold 0.050 m/s, peak 1.43 m/s'
+        """
+        which = (f"first movement of {self.movements}" if self.rule == "first"
+                 else f"span of {self.movements} movement{'s' if self.movements != 1 else ''}")
+        return (f"{which}: {self.start_time:.3f}–{self.end_time:.3f} s (frames {self.start}–{self.end}), "
+                f"threshold {self.threshold:.3f} m/s, peak {self.peak_speed:.3g} m/s")
 
 
 def _runs(mask: np.ndarray, min_length: int):
@@ -151,8 +177,16 @@ def _slow_hint(peak: float, units) -> str:
 
 
 def segment_reach(frames: pd.DataFrame, speed_threshold: float = 0.05, speed_fraction: float = 0.05,
-                  min_moving_frames: int = 5, smoothing_radius: int = 7) -> ReachSegment:
+                  min_moving_frames: int = 5, smoothing_radius: int = 7, reach: str = "auto") -> ReachSegment:
     """Find the reach's start and end from wrist speed (protocol: rest → reach → rest).
+
+    Runs of at least ``min_moving_frames`` frames above the threshold are movements.  With
+    ``reach="span"`` the reach runs from the start of the first to the end of the last (a Kinect
+    recording of the paper's protocol holds one reach, whose speed may dip at a via point); with
+    ``reach="first"`` it is the first movement alone, which must start from rest and come back to
+    rest inside the recording (a lab trial: reach, grasp, lift, return).  ``"auto"`` takes
+    ``"first"`` for a motion-capture recording (``frames.attrs["sensor"] == "mocap"``) and
+    ``"span"`` otherwise.
 
     Parameters
     ----------
@@ -166,6 +200,8 @@ def segment_reach(frames: pd.DataFrame, speed_threshold: float = 0.05, speed_fra
         A run above the threshold must last this many frames (>= 1) to count.
     smoothing_radius : int, optional
         Mean-filter radius (frames) before differencing.
+    reach : {"auto", "span", "first"}, optional
+        Which movements make the reach (see above).
 
     Returns
     -------
@@ -174,9 +210,11 @@ def segment_reach(frames: pd.DataFrame, speed_threshold: float = 0.05, speed_fra
     Raises
     ------
     InputError
-        A threshold that is not a finite real number in range (strings and bools are refused).
+        A threshold that is not a finite real number in range (strings and bools are refused), an
+        unknown ``reach``.
     RecordingError
-        If no sustained motion is found (with a hint about units when the wrist hardly moves).
+        If no sustained motion is found (with a hint about units when the wrist hardly moves); with
+        ``reach="first"``, a wrist already moving in the first frame or still moving in the last.
 
     Examples
     --------
@@ -193,6 +231,13 @@ def segment_reach(frames: pd.DataFrame, speed_threshold: float = 0.05, speed_fra
     >>> half = segment_reach(frames, speed_fraction=0.5)       # only the fast middle
     >>> half.start_time, half.end_time
     (1.2, 1.8)
+
+    Out and back: the span covers both movements, ``"first"`` only the way out:
+
+    >>> back = pd.concat([frames, frames.iloc[1:].assign(t=frames["t"].iloc[1:] + 3,
+    ...                                                  y=frames["y"].iloc[::-1].to_numpy()[1:])])
+    >>> [segment_reach(back, reach=rule).describe()[:30] for rule in ("span", "first")]
+    ['span of 2 movements: 1.000–4.9', 'first movement of 2: 1.000–2.0']
     """
     source = _source(frames)
     speed_threshold = as_finite(speed_threshold, f"{source}: speed_threshold (m/s)", minimum=0)
@@ -200,6 +245,8 @@ def segment_reach(frames: pd.DataFrame, speed_threshold: float = 0.05, speed_fra
                                open_maximum=True)
     min_moving_frames = as_count(min_moving_frames, f"{source}: min_moving_frames", minimum=1)
     smoothing_radius = as_count(smoothing_radius, f"{source}: smoothing_radius (frames)")
+    if not isinstance(reach, str) or reach not in REACH_RULES:
+        raise InputError(f"{source}: unknown reach rule reach={reach!r}; choose one of {REACH_RULES}")
     _columns(frames, ("t", "x", "y", "z"), source)
     t = frames["t"].to_numpy(float)
     p = frames[["x", "y", "z"]].to_numpy(float)
@@ -211,8 +258,21 @@ def segment_reach(frames: pd.DataFrame, speed_threshold: float = 0.05, speed_fra
         raise RecordingError(f"{source}: no reach found — the smoothed wrist speed never stays above "
                              f"{threshold:.3f} m/s for {min_moving_frames} frames (peak {peak:.3f} m/s)"
                              + _slow_hint(peak, frames.attrs.get("units")))
-    start, end = int(runs[0][0]), int(runs[-1][1])
-    return ReachSegment(start, end, float(t[start]), float(t[end]), threshold, peak)
+    if reach == "auto":
+        reach = "first" if frames.attrs.get("sensor") == "mocap" else "span"
+    if reach == "span":
+        start, end = int(runs[0][0]), int(runs[-1][1])
+        return ReachSegment(start, end, float(t[start]), float(t[end]), threshold, peak, reach, len(runs))
+    start, end = int(runs[0][0]), int(runs[0][1])
+    if start == 0:
+        raise RecordingError(f"{source}: the wrist is already moving in the first frame (smoothed speed "
+                             f"{speed[0]:.3f} m/s > {threshold:.3f} m/s); a reach must start from rest — "
+                             "record a rest before the movement")
+    if end == len(t) - 1:
+        raise RecordingError(f"{source}: the wrist never comes to rest: the first movement starts at "
+                             f"t = {t[start]:.3f} s and is still above {threshold:.3f} m/s in the last frame "
+                             f"(t = {t[end]:.3f} s); the recording is cut before the reach ends")
+    return ReachSegment(start, end, float(t[start]), float(t[end]), threshold, peak, reach, len(runs))
 
 
 def check_gaps(frames: pd.DataFrame, segment: ReachSegment, max_gap_s: float | None = 0.3) -> float:
@@ -320,7 +380,7 @@ def _default(function, name: str):
 _GAP = _default(check_gaps, "max_gap_s")
 _REST = _default(rest_pose, "rest_window_s")
 _SPEED = {name: _default(segment_reach, name)
-          for name in ("speed_threshold", "speed_fraction", "min_moving_frames", "smoothing_radius")}
+          for name in ("speed_threshold", "speed_fraction", "min_moving_frames", "smoothing_radius", "reach")}
 
 ERRATA = (
     Erratum(
@@ -362,5 +422,22 @@ ERRATA = (
              "wrist at the end frame.",
         why="A speed threshold realises the protocol's zero-velocity start and end; both thresholds "
             "are parameters. Kinect jitter makes raw frame-to-frame speed useless, hence smoothing.",
+    ),
+    Erratum(
+        key="recording-first-reach",
+        where="§2.3, protocol: one reach from rest to the target per recording",
+        kind="interpretation",
+        paper="Each recording is one reach that starts and ends at zero velocity.",
+        ours=f"segment_reach(reach={_SPEED['reach']!r}): a Kinect recording keeps the span from the "
+             "first to the last movement above the threshold (its speed may dip at a via point); a "
+             "motion-capture trial (reach, grasp, lift, return) is cut at its FIRST movement from rest: "
+             "the reach ends where the speed first falls back below the threshold (at a grasp, not "
+             "necessarily a hold). A first movement that is already under way in the first frame or "
+             "still under way in the last is an error. ReachSegment.describe() says which span was "
+             "taken; reach='span'/'first' forces either rule.",
+        why="The paper's protocol records one reach per file, but a lab trial holds several "
+            "movements and the span would run from the first reach to the return to rest. A dip "
+            "at a via point and a grasp cannot be told apart from speed alone, so the rule follows the "
+            "kind of recording and stays a parameter.",
     ),
 )

@@ -267,9 +267,15 @@ def _check_times(times_s: np.ndarray, source) -> None:
                              f"({times_s[k]:.6f} s, {times_s[k + 1]:.6f} s)")
 
 
-def _check_magnitudes(seen: np.ndarray, source, units) -> None:
+def _check_magnitudes(seen: np.ndarray, source, units, sensor: str = "kinect") -> None:
     largest = float(np.max(np.abs(seen)))
     distance = float(np.median(np.sqrt(np.einsum("ij,ij->i", seen, seen))))
+    if sensor == "mocap":
+        if largest > MAX_PLAUSIBLE_M:
+            raise RecordingError(
+                f"{source}: marker coordinates up to {largest:.1f} m read as {units!r} are larger than a "
+                "motion-capture volume; does the file header state the right unit? (override with units=)")
+        return
     if largest > MAX_PLAUSIBLE_M:
         raise RecordingError(
             f"{source}: wrist coordinates up to {largest:.1f} m read as {units!r} are implausible "
@@ -281,7 +287,7 @@ def _check_magnitudes(seen: np.ndarray, source, units) -> None:
             "camera-space, not relative to the rest pose)")
 
 
-def finish(times_s, positions_m, tracked, source, units) -> pd.DataFrame:
+def finish(times_s, positions_m, tracked, source, units, sensor: str = "kinect") -> pd.DataFrame:
     """Validate a reader's columns and assemble the tidy DataFrame.
 
     Parameters
@@ -296,6 +302,10 @@ def finish(times_s, positions_m, tracked, source, units) -> pd.DataFrame:
         File name for messages and ``attrs["source"]``.
     units : str
         The unit the file was read with (for the hints).
+    sensor : {"kinect", "mocap"}, optional
+        ``"kinect"``: refuse magnitudes outside a Kinect's range; ``"mocap"`` (a lab frame, whose
+        origin may lie anywhere near the subject): refuse only coordinates beyond
+        :data:`MAX_PLAUSIBLE_M`.  Stored in ``attrs["sensor"]``.
 
     Returns
     -------
@@ -311,6 +321,8 @@ def finish(times_s, positions_m, tracked, source, units) -> pd.DataFrame:
     times_s = np.asarray(times_s, dtype=float)
     positions_m = np.array(positions_m, dtype=float).reshape(-1, 3)
     tracked = np.asarray(tracked, dtype=bool)
+    if sensor not in ("kinect", "mocap"):
+        raise InputError(f"{source}: sensor must be 'kinect' or 'mocap', got {sensor!r}")
     _check_times(times_s, source)
     bad = tracked & ~np.all(np.isfinite(positions_m), axis=1)
     if np.any(bad):
@@ -319,9 +331,10 @@ def finish(times_s, positions_m, tracked, source, units) -> pd.DataFrame:
                              f"(t = {times_s[k]:.3f} s)")
     positions_m[~tracked] = np.nan
     if np.any(tracked):
-        _check_magnitudes(positions_m[tracked], source, units)
+        _check_magnitudes(positions_m[tracked], source, units, sensor)
     frame = pd.DataFrame({"t": times_s - times_s[0], "x": positions_m[:, 0], "y": positions_m[:, 1],
                           "z": positions_m[:, 2], "tracked": tracked})
     frame.attrs["source"] = str(source)
     frame.attrs["units"] = units
+    frame.attrs["sensor"] = sensor
     return frame
