@@ -17,7 +17,7 @@ import c3d
 import numpy as np
 import pandas as pd
 
-from cpnet_lab.errors import InputError, RecordingError
+from cpnet_lab.errors import CpnetLabError, InputError, RecordingError
 from cpnet_lab.recordings.mocap import (DEFAULT_FORWARD, DEFAULT_UP, choose_marker, header_units, kinect_from_lab,
                                         lab_frame, lab_markers, output_path)
 from cpnet_lab.recordings.tidy import LENGTH_UNITS, check_path, shown
@@ -132,17 +132,20 @@ def read_c3d(path, marker: str | None = None, up: str = DEFAULT_UP, forward: str
             for number, frame_points, _ in reader.read_frames(copy=False):
                 numbers.append(number)
                 points.append(np.array(frame_points[index, :4], dtype=float))
+    except CpnetLabError:
+        raise
     except OSError as exc:
         raise RecordingError(f"{path}: cannot be read ({exc.strerror or exc})") from None
     except _LIBRARY_ERRORS as exc:
-        raise RecordingError(f"{path}: not a readable C3D file ({type(exc).__name__}: {shown(str(exc))})") from None
+        raise RecordingError(f"{path}: not a readable C3D file, truncated or corrupt "
+                             f"({type(exc).__name__}: {shown(str(exc))})") from None
     units = header_units(declared, units, source)
     if not np.isfinite(rate) or rate <= 0:
         raise RecordingError(f"{path}: POINT:RATE = {rate} is not a positive frame rate")
     eof = [w for w in caught if "end of file" in str(w.message).lower()]
     if len(numbers) < expected or eof:
         raise RecordingError(f"{path}: truncated: the header states {expected} frames, the file holds "
-                             f"{len(numbers)}")
+                             f"{len(numbers)} complete ones")
     if not numbers:
         raise RecordingError(f"{path}: the recording has no frames")
     data = np.array(points).reshape(-1, 4)

@@ -418,8 +418,9 @@ ERRATA = (
              f"{_SPEED['speed_threshold']} m/s, speed_fraction {_SPEED['speed_fraction']} × peak speed). "
              f"Start = first frame of the first run of ≥ min_moving_frames ({_SPEED['min_moving_frames']}) "
              "frames above the "
-             "threshold, end = last frame of the last such run; the target (row 10) is the filtered "
-             "wrist at the end frame.",
+             "threshold, end = last frame of the last such run (of the first run for a motion-capture "
+             "trial, see recording-first-reach); the target (row 10) is the filtered wrist at the end "
+             "frame.",
         why="A speed threshold realises the protocol's zero-velocity start and end; both thresholds "
             "are parameters. Kinect jitter makes raw frame-to-frame speed useless, hence smoothing.",
     ),
