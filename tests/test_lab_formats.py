@@ -253,3 +253,34 @@ def test_options_of_the_chain_reach_the_reader():
     by_dict = cpnet_lab.load_trajectory(C3D, reader_options={"marker": "Daphnee:WRIST", "forward": FORWARD})
     np.testing.assert_array_equal(by_keyword, by_dict)
     assert not np.allclose(by_keyword, cpnet_lab.load_trajectory(C3D, forward="+y"))
+
+
+def test_the_real_c3d_reads_without_warnings_and_trailing_bytes_are_a_named_warning(tmp_path):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert len(recordings.read_c3d(C3D, forward=FORWARD)) == 580
+    padded = tmp_path / "padded.c3d"
+    padded.write_bytes(C3D.read_bytes() + bytes(2048))
+    with pytest.warns(UserWarning, match=r"padded\.c3d: the c3d library reports: incomplete reading"):
+        assert len(recordings.read_c3d(padded, forward=FORWARD)) == 580
+
+
+def test_the_lab_interpretations_are_errata_of_their_modules():
+    from cpnet_lab import errata
+
+    table = errata.table("recordings")
+    assert table.loc["recording-lab-axes", "module"].endswith("mocap")
+    assert table.loc["recording-wrist-marker", "module"].endswith("mocap")
+    assert table.loc["recording-first-reach", "module"].endswith("segmentation")
+    assert "reach='auto'" in table.loc["recording-first-reach", "ours"]
+
+
+def test_trc_rows_with_trailing_tabs_and_crlf_are_read(tmp_path):
+    _, wrist, _ = _synthetic_reach()
+    path = recordings.write_trc(tmp_path / "reach.trc", {"RWRIST": wrist}, rate_hz=120)
+    lines = path.read_text().splitlines()
+    other = tmp_path / "tabs.trc"
+    other.write_bytes("\r\n".join(line + ("\t" if k >= 6 else "") for k, line in enumerate(lines)).encode() + b"\r\n")
+    np.testing.assert_array_equal(_xyz(recordings.read_recording(other)), _xyz(recordings.read_recording(path)))

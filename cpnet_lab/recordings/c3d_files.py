@@ -91,7 +91,8 @@ def read_c3d(path, marker: str | None = None, up: str = DEFAULT_UP, forward: str
     ------
     RecordingError
         A missing, unreadable or truncated file (fewer frames than its header states), a frame
-        rate that is not positive, or no length unit.
+        rate that is not positive, or no length unit.  Anything else the ``c3d`` library warns about (e.g. bytes left
+        after the last frame) is passed on as a UserWarning naming the file.
     InputError
         A bad option, or a marker not in the file (the message lists the labels).
 
@@ -143,6 +144,10 @@ def read_c3d(path, marker: str | None = None, up: str = DEFAULT_UP, forward: str
     if not np.isfinite(rate) or rate <= 0:
         raise RecordingError(f"{path}: POINT:RATE = {rate} is not a positive frame rate")
     eof = [w for w in caught if "end of file" in str(w.message).lower()]
+    for other in caught:
+        if other not in eof and "no analog data" not in str(other.message).lower():
+            warnings.warn(f"{path}: the c3d library reports: {' '.join(str(other.message).split())}",
+                          UserWarning, stacklevel=2)
     if len(numbers) < expected or eof:
         raise RecordingError(f"{path}: truncated: the header states {expected} frames, the file holds "
                              f"{len(numbers)} complete ones")

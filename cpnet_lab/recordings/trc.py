@@ -159,6 +159,8 @@ def read_trc(path, marker: str | None = None, up: str = DEFAULT_UP, forward: str
     times, positions = np.empty(n_frames), np.full((n_frames, 3), np.nan)
     for k, (line_no, line) in enumerate(rows):
         cells = _cells(line)
+        while len(cells) > width and cells[-1] == "":      # trailing tabs, as some exporters write
+            cells.pop()
         if len(cells) > width:
             raise RecordingError(f"{source}: line {line_no} has {len(cells)} cells, more than the "
                                  f"{width} the header implies")
