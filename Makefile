@@ -1,6 +1,7 @@
 # cpnet_lab — the project's vocabulary.  See README.md.
 #   make reproduce     rerun every notebook in order, regenerate figures/ and data/derived/
-#   make test          unit tests, then every notebook under nbmake (says whether browser tests ran)
+#   make test          unit tests and doctests (not the slow ones), then every notebook under nbmake, on both cores
+#   make test-full     the tests marked slow (exhaustive sweeps, regenerating data/raw): CI runs them after make test
 #   make lab           JupyterLab on notebooks/ (token authentication on, figures inline)
 #   make browser-test  the notebooks in JupyterLab in a real Chromium (tests/browser/, a few minutes)
 #   make figures ALPHA1=0.3 ALPHA2=0.8   notebook 04 at other thresholds; stamped files in build/figures/
@@ -48,11 +49,11 @@ NOTEBOOKS := $(sort $(wildcard notebooks/[0-9][0-9]_*.ipynb))
 export PYTHONHASHSEED := 0
 # The non-interactive backend only where nothing is looked at; `make lab` kernels get the
 # inline backend, so figures show in JupyterLab.
-unit notebooks reproduce figures bench raw-data: export MPLBACKEND := Agg
+unit test-full notebooks reproduce figures bench raw-data: export MPLBACKEND := Agg
 INLINE_BACKEND := module://matplotlib_inline.backend_inline
 CHROMIUM ?= /usr/bin/chromium
 
-.PHONY: venv test unit notebooks reproduce lab bench check-figures raw-data clean git-filters \
+.PHONY: venv test test-full unit notebooks reproduce lab bench check-figures raw-data clean git-filters \
         browser-test browser-notice figures lock which-python supported-pythons
 
 venv: $(STAMP)
@@ -87,10 +88,17 @@ lock:
 
 test: unit notebooks browser-notice
 
-# UNIT_ARGS passes pytest options, e.g. UNIT_ARGS='-m "not slow"' (CI on the other Pythons).
+# Both cores by default (pytest-xdist); JOBS=1 runs in one process (e.g. to debug), JOBS=auto uses
+# every core.  The tests marked slow run in `make test-full` (CI runs both; nothing is dropped).
+# UNIT_ARGS passes further pytest options.
+JOBS ?= 2
 UNIT_ARGS ?=
+XDIST = $(if $(filter 1,$(JOBS)),-p no:xdist,-n $(JOBS) --dist worksteal)
 unit: $(STAMP)
-	$(BIN)/python -m pytest tests cpnet_lab $(UNIT_ARGS)
+	$(BIN)/python -m pytest tests cpnet_lab $(XDIST) -m "not slow" $(UNIT_ARGS)
+
+test-full: $(STAMP)
+	$(BIN)/python -m pytest tests cpnet_lab $(XDIST) -m slow $(UNIT_ARGS)
 
 # tests/browser/ is collected only when CPNET_LAB_BROWSER=1 (see tests/browser/conftest.py).
 browser-notice:
@@ -107,7 +115,7 @@ browser-test: $(STAMP)
 	    $(BIN)/python -m pytest tests/browser -p no:cacheprovider -v
 
 notebooks: $(STAMP)
-	$(BIN)/python -m pytest --nbmake --nbmake-timeout=1200 $(NOTEBOOKS)
+	$(BIN)/python -m pytest --nbmake --nbmake-timeout=1200 $(XDIST) $(NOTEBOOKS)
 
 reproduce: $(STAMP)
 	@mkdir -p build/executed

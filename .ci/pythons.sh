@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The other supported Pythons: for each supported version other than the one `make` picks by
 # default, if this machine has it, a fresh virtualenv from environment.txt, the unit tests
-# (`make unit` without the tests marked slow, which the default interpreter runs) and one notebook
+# (`make unit`: the tests not marked slow; the default interpreter also runs `make test-full`) and one notebook
 # under nbmake.  A supported version the
 # machine lacks is reported and skipped; any failure on a version it has stops CI (exit 1).
 set -euo pipefail
@@ -22,7 +22,7 @@ for version in $(make -s supported-pythons); do
     start=$SECONDS
     venv="$work/venv-$version"
     if ! make venv PYTHON="python$version" VENV="$venv" \
-        || ! make unit PYTHON="python$version" VENV="$venv" UNIT_ARGS="-m 'not slow'" \
+        || ! make unit PYTHON="python$version" VENV="$venv" \
         || ! make notebooks PYTHON="python$version" VENV="$venv" NOTEBOOKS="$NOTEBOOK"; then
         echo "FAILED on Python $version: see the output above." >&2
         exit 1
