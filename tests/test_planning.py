@@ -277,7 +277,15 @@ from cpnet_lab.recordings.preprocessing import load_trajectory                  
 
 @pytest.fixture(scope="module")
 def simulated_set():
+    """The ten reaches generated in memory (slow: the robust acceptance of every noise draw)."""
     return recorded_trajectories("simulated")
+
+
+@pytest.fixture(scope="module")
+def recorded_set():
+    """The same ten reaches read from data/raw/ (written by the generator with the same seeds;
+    test_simulated_set_follows_the_data_set checks that the two agree)."""
+    return recorded_trajectories("raw")
 
 
 @pytest.fixture
@@ -303,6 +311,10 @@ def test_simulated_set_follows_the_data_set(simulated_set):
     assert "generated in memory" in rec.note and str(SIMULATED_SEED) in rec.note
     assert np.all((rec.durations > 2.0) & (rec.durations < 4.5))     # "three or four seconds" of reach
     assert rec.frame().loc[dataset.NAMES[0], "rank"] == 1
+    raw = recorded_trajectories("raw")                 # what the fast tests plan from
+    assert raw.names == rec.names and raw.patterns == rec.patterns
+    np.testing.assert_allclose(raw.trajectories, rec.trajectories, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(raw.durations, rec.durations, rtol=0, atol=1e-9)
 
 
 @pytest.mark.slow
@@ -361,8 +373,8 @@ def test_raw_header_and_broken_recording(tmp_path):
         recorded_trajectories("raw", directory=tmp_path)
 
 
-def test_plan_study_answers_the_claims(simulated_set):
-    rec = simulated_set
+def test_plan_study_answers_the_claims(recorded_set):
+    rec = recorded_set
     study = plan_study(dataset.PAPER_OPTIMUM, rec, k=3, rate=200.0)
     assert isinstance(study, PlanStudy)
     assert "".join(map(str, encode(study.decoded.points))) == dataset.PAPER_OPTIMUM
@@ -418,8 +430,8 @@ def test_tracking_error_plot(recordings):
     plt.close("all")
 
 
-def test_human_arm_replay_starts_at_rest_and_stays_continuous(simulated_set):
-    study = plan_study(dataset.PAPER_OPTIMUM, simulated_set, rate=1000.0)
+def test_human_arm_replay_starts_at_rest_and_stays_continuous(recorded_set):
+    study = plan_study(dataset.PAPER_OPTIMUM, recorded_set, rate=1000.0)
     run = replay(study.smoothest.path)
     np.testing.assert_array_equal(run.q[0], HUMAN_ARM_REST)        # the rest posture, wrist at D0
     assert run.tracking_error.max() <= 1e-6
@@ -595,8 +607,8 @@ def test_shape_weight_pulls_towards_the_mean_shape(recordings):
     assert deviation[0] > deviation[1] > deviation[2]
 
 
-def test_plan_study_optimum_is_human_like(simulated_set):
-    study = plan_study(dataset.PAPER_OPTIMUM, simulated_set, rate=200.0)
+def test_plan_study_optimum_is_human_like(recorded_set):
+    study = plan_study(dataset.PAPER_OPTIMUM, recorded_set, rate=200.0)
     table = metrics_table(study.paths, arm=None)
     checks = study.human_likeness(table)
     assert checks["holds"].all()
@@ -618,8 +630,8 @@ def test_speed_peaks_counts_a_two_bump_reach():
 
 
 @pytest.fixture(scope="module")
-def clean_replays(simulated_set):
-    study = plan_study(dataset.PAPER_OPTIMUM, simulated_set, rate=1000.0)
+def clean_replays(recorded_set):
+    study = plan_study(dataset.PAPER_OPTIMUM, recorded_set, rate=1000.0)
     return study, replay(map_to_robot(study.smoothest.path)), replay(study.smoothest.path)
 
 
