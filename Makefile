@@ -116,11 +116,7 @@ reproduce: $(STAMP)
 	@echo "Executed copies are in build/executed/; figures are in figures/."
 
 check-figures:
-	@changed=$$(git status --porcelain -- figures data/derived); \
-	if [ -n "$$changed" ]; then \
-	    echo "Committed figures or derived data are stale after running the notebooks:"; \
-	    echo "$$changed"; git --no-pager diff --stat -- figures data/derived; exit 1; \
-	fi; echo "figures/ and data/derived/ are current."
+	@$(BIN)/python -m cpnet_lab.artifacts check figures data/derived
 
 # Token authentication stays on (the URL with the token is printed). As root (containers), Jupyter
 # refuses to start without --allow-root; LAB_ARGS adds any other option, e.g. LAB_ARGS=--no-browser.

@@ -2,9 +2,12 @@
 
 Every figure a notebook exports goes through :func:`save`, every table through
 :func:`save_table`, every animation through :func:`save_animation`.  Files are
-byte-for-byte reproducible: metadata that would carry a date or a software
-version is stripped, so rerunning a notebook leaves ``git status figures/``
-clean.
+byte-for-byte reproducible on one machine: metadata that would carry a date or
+a software version is stripped.  Each file is rendered in memory and stored by
+:func:`cpnet_lab.artifacts.write`, which leaves an existing file's bytes
+untouched when the new version is the same within the stated tolerances (floats
+that differ between machines in their last digits), so rerunning a notebook
+elsewhere leaves ``git status figures/`` clean too.
 
 Where files go.  The committed ``figures/`` (:func:`cpnet_lab.paths.figures_dir`)
 are the paper's figures, so only a notebook of the series run at its default
@@ -26,17 +29,19 @@ the kernel's backend, so cells never echo absolute paths.
 from __future__ import annotations
 
 import hashlib
+import io
 import numbers
 import os
 import re
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 from typing import Iterable
 
 import matplotlib
 
-from cpnet_lab import paths
+from cpnet_lab import artifacts, paths
 from cpnet_lab.errors import CpnetLabError, InputError
 
 __all__ = ["save", "save_table", "save_animation", "style", "run_stamp", "Saved", "DPI", "FORMATS"]
@@ -72,11 +77,15 @@ class Saved(list):
     note : str
         The line printed in a notebook, e.g. ``"saved figures/fig1.png, .pdf"``,
         with the reason when the files went elsewhere than ``figures/``.
+    unchanged : list of pathlib.Path
+        The files whose existing version was already the same within the
+        tolerances of :mod:`cpnet_lab.artifacts` and kept its bytes.
     """
 
-    def __init__(self, files, note: str):
+    def __init__(self, files, note: str, unchanged=()):
         super().__init__(files)
         self.note = note
+        self.unchanged = list(unchanged)
 
     def __repr__(self) -> str:
         return f"Saved({self.note!r})"
@@ -217,8 +226,8 @@ def _note(files: list[Path], why: str) -> str:
     return f"saved {first}{rest}{why}"
 
 
-def _announce(files: list[Path], why: str) -> Saved:
-    saved = Saved(files, _note(files, why))
+def _announce(files: list[Path], why: str, unchanged=()) -> Saved:
+    saved = Saved(files, _note(files, why), unchanged)
     if _shell() is not None:
         print(saved.note)
     return saved
@@ -227,6 +236,16 @@ def _announce(files: list[Path], why: str) -> Saved:
 def _write_error(target: Path, exc: OSError) -> CpnetLabError:
     origin = paths._origin(target.parent)
     return CpnetLabError(f"cannot write {target}{origin}: {exc.strerror or exc}")
+
+
+def _store(target: Path, data: bytes, unchanged: list) -> Path:
+    """Write ``data`` unless ``target`` already holds the same within tolerance (then add it to ``unchanged``)."""
+    try:
+        if not artifacts.write(target, data):
+            unchanged.append(target)
+    except OSError as exc:
+        raise _write_error(target, exc) from exc
+    return target
 
 
 def style() -> dict:
@@ -290,16 +309,13 @@ def save(fig, name: str, formats: Iterable[str] = FORMATS, directory: Path | Non
     if unknown or not formats:
         raise InputError(f"unknown figure format(s) {unknown or formats!r}; use png, pdf or svg")
     out_dir, stem, why = _destination(name, directory)
-    written = []
+    written, unchanged = [], []
     with matplotlib.rc_context(style()):
         for fmt in formats:
-            target = out_dir / f"{stem}.{fmt}"
-            try:
-                fig.savefig(target, format=fmt, metadata=_METADATA[fmt], dpi=DPI)
-            except OSError as exc:
-                raise _write_error(target, exc) from exc
-            written.append(target)
-    return _announce(written, why)
+            buffer = io.BytesIO()
+            fig.savefig(buffer, format=fmt, metadata=_METADATA[fmt], dpi=DPI)
+            written.append(_store(out_dir / f"{stem}.{fmt}", buffer.getvalue(), unchanged))
+    return _announce(written, why, unchanged)
 
 
 def save_table(table, name: str, latex: bool = False, float_format: str = "%.6g",
@@ -331,18 +347,13 @@ def save_table(table, name: str, latex: bool = False, float_format: str = "%.6g"
         raise InputError(f"save_table() needs a pandas DataFrame for {name!r}, got {type(table).__name__}")
     out_dir, stem, why = _destination(name, directory)
     keep_index = table.index.name is not None or not isinstance(table.index, pd.RangeIndex)
-    csv = out_dir / f"{stem}.csv"
-    written = [csv]
-    try:
-        table.to_csv(csv, index=keep_index, float_format=float_format, lineterminator="\n")
-        if latex:
-            tex = out_dir / f"{stem}.tex"
-            body = table.to_latex(index=keep_index, float_format=lambda v: float_format % v)
-            tex.write_text(body, encoding="utf-8")
-            written.append(tex)
-    except OSError as exc:
-        raise _write_error(written[-1], exc) from exc
-    return _announce(written, why)
+    unchanged = []
+    text = table.to_csv(index=keep_index, float_format=float_format, lineterminator="\n")
+    written = [_store(out_dir / f"{stem}.csv", text.encode("utf-8"), unchanged)]
+    if latex:
+        body = table.to_latex(index=keep_index, float_format=lambda v: float_format % v)
+        written.append(_store(out_dir / f"{stem}.tex", body.encode("utf-8"), unchanged))
+    return _announce(written, why, unchanged)
 
 
 def save_animation(animation, name: str, fps: int = 20, directory: Path | None = None) -> Path:
@@ -374,10 +385,10 @@ def save_animation(animation, name: str, fps: int = 20, directory: Path | None =
         raise InputError(f"fps must be an integer between 1 and 100, got {fps!r}")
     out_dir, stem, why = _destination(name, directory)
     target = out_dir / f"{stem}.gif"
-    try:
+    with tempfile.TemporaryDirectory(prefix="cpnet_lab-gif-") as tmp:
+        rendered = Path(tmp) / target.name           # the Pillow writer needs a file name
         with matplotlib.rc_context(style()):
-            animation.save(target, writer=PillowWriter(fps=int(fps)), dpi=80)
-    except OSError as exc:
-        raise _write_error(target, exc) from exc
+            animation.save(rendered, writer=PillowWriter(fps=int(fps)), dpi=80)
+        _store(target, rendered.read_bytes(), [])
     _announce([target], why)
     return target

@@ -12,7 +12,7 @@ import pytest
 import cpnet_lab
 
 PACKAGE = Path(cpnet_lab.__file__).parent
-SUPPORT = {"paths", "figures", "rng", "errors", "errata", "series", "notebook_conventions", "_checks",
+SUPPORT = {"paths", "figures", "artifacts", "rng", "errors", "errata", "series", "notebook_conventions", "_checks",
            "__main__"}
 MAX_LINES = 700
 

@@ -190,8 +190,22 @@ def plot_metrics(table, columns=("dimensionless_jerk", "peak_to_mean_speed", "pa
     return fig
 
 
-def plot_tracking_error(runs: Sequence[Replay], fig=None):
+#: Tracking errors below this, m, are drawn at it by :func:`plot_tracking_error`: the IK position
+#: tolerance.  Below it the error is the solver's floating-point residue, which differs between
+#: machines by orders of magnitude (on a log axis a different curve), not a property of the replay.
+TRACKING_ERROR_FLOOR = 1e-9
+
+
+def plot_tracking_error(runs: Sequence[Replay], fig=None, floor: float = TRACKING_ERROR_FLOOR):
     """Tracking error (commanded vs reached position, m, log scale) and manipulability along replays.
+
+    Parameters
+    ----------
+    runs : sequence of Replay
+    fig : matplotlib.figure.Figure, optional
+    floor : float, optional
+        Errors below it (m) are drawn at it, the band below it shaded;
+        default :data:`TRACKING_ERROR_FLOOR`, the IK tolerance.
 
     Returns
     -------
@@ -202,13 +216,19 @@ def plot_tracking_error(runs: Sequence[Replay], fig=None):
     runs = list(runs)
     if not runs:
         raise PlanningError("plot_tracking_error needs at least one replay")
+    if isinstance(floor, bool) or not isinstance(floor, (int, float)) or not 0 < floor < np.inf:
+        raise PlanningError(f"plot_tracking_error: floor must be a positive number of metres, got {floor!r}")
     fig = fig or plt.figure(figsize=(9.0, 3.6))
     left, right = fig.subplots(1, 2)
+    largest = floor
     for run in runs:
-        left.semilogy(run.t, np.maximum(run.tracking_error, 1e-16), label=run.dh_table.name, linewidth=1)
+        left.semilogy(run.t, np.maximum(run.tracking_error, floor), label=run.dh_table.name, linewidth=1)
+        largest = max(largest, float(np.nanmax(run.tracking_error)))
         right.plot(run.t, run.manipulability / run.manipulability.max(), label=run.dh_table.name)
     left.set_xlabel("t (s)")
     left.set_ylabel("tracking error (m)")
+    left.set_ylim(floor / 10, max(1e3 * floor, 3 * largest))     # at least up to the 1e-6 m acceptance
+    left.axhspan(floor / 10, floor, color="0.9", zorder=0, label=f"below the IK tolerance ({floor:.0e} m)")
     left.set_title("commanded vs reached position", fontsize=9)
     right.set_xlabel("t (s)")
     right.set_ylabel("manipulability / its maximum")

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from cpnet_lab import paths
+from cpnet_lab import artifacts, paths
 from cpnet_lab.arm import HUMAN_ARM, KR210, DHTable, IKResult, forward_kinematics, manipulability, solve_ik
 from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import PlanningError
@@ -335,7 +335,7 @@ def optimal_trajectory_frame(path: SmoothPath, rotation=ARM_FROM_KINECT):
 
 
 def save_optimal_trajectory(path: SmoothPath, name: str = "optimal_trajectory"):
-    """Write :func:`optimal_trajectory_frame` to ``data/derived/<name>.csv`` (9 significant digits).
+    """Write :func:`optimal_trajectory_frame` to ``data/derived/<name>.csv`` (7 significant digits).
 
     Returns
     -------
@@ -344,19 +344,33 @@ def save_optimal_trajectory(path: SmoothPath, name: str = "optimal_trajectory"):
     return _write_derived_csv(optimal_trajectory_frame(path), name)
 
 
+#: printf format of the derived CSVs: 7 significant digits.  Between machines the replay's floats
+#: differ by up to about 1e-9 (rad, m: the IK tolerance is 1e-9 m), far below the 7th digit of
+#: angles and positions; data/derived/README.md states the comparison tolerances.
+DERIVED_FLOAT_FORMAT = "%.7g"
+
+
 def _write_derived_csv(frame, name):
-    """Write a table to ``data/derived/<name>.csv``, 9 significant digits, LF line ends (byte-reproducible)."""
+    """Write a table to ``data/derived/<name>.csv`` (:data:`DERIVED_FLOAT_FORMAT`, LF line ends).
+
+    An existing file that holds the same table within the tolerances of
+    :mod:`cpnet_lab.artifacts` keeps its bytes.
+    """
     import re
 
     if not isinstance(name, str) or not re.match(r"^[A-Za-z0-9][A-Za-z0-9_\-]*$", name):
         raise PlanningError(f"file name {name!r} must be letters, digits, '_' or '-' (no path, no extension)")
     target = paths.ensure_dir(paths.derived_dir()) / f"{name}.csv"
-    frame.to_csv(target, index=False, float_format="%.9g", lineterminator="\n")
+    text = frame.to_csv(index=False, float_format=DERIVED_FLOAT_FORMAT, lineterminator="\n")
+    try:
+        artifacts.write(target, text.encode("utf-8"))
+    except OSError as exc:
+        raise PlanningError(f"cannot write {paths.display_path(target)}: {exc.strerror or exc}") from exc
     return target
 
 
 def save_joint_trajectory(run: Replay, name: str):
-    """Write :func:`joint_trajectory_frame` to ``data/derived/<name>.csv`` (9 significant digits).
+    """Write :func:`joint_trajectory_frame` to ``data/derived/<name>.csv`` (7 significant digits).
 
     Returns
     -------
