@@ -218,9 +218,9 @@ def _compare_images(old: bytes, new: bytes, tol: float) -> Comparison:
     if worst == 0.0:
         return Comparison(True, "equal within tolerance (same pixels up to 1 px shifts)", 0.0)
     frame = f" (frame {where})" if len(a) > 1 else ""
-    what = f"RMS difference {worst:.3g} grey levels{frame}, beyond 1 px shifts (plain RMS {plain:.3g})"
+    what = f"RMS difference {worst:.3g} grey levels{frame} after 1 px shifts (plain RMS {plain:.3g})"
     if worst > tol:
-        return Comparison(False, f"{what} beyond {tol:g}", worst)
+        return Comparison(False, f"{what}, beyond {tol:g}", worst)
     return Comparison(True, f"equal within tolerance ({what})", worst)
 
 
