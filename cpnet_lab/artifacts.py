@@ -174,12 +174,11 @@ def _compare_csv(old: bytes, new: bytes, name: str, tolerance: Tolerance, overri
         largest = float(np.nanmax(delta)) if delta.size else 0.0
         if bad.any():
             row = int(np.argmax(np.where(bad, delta, -1.0)))
-            verdicts.append((largest, f"column {column}: {int(bad.sum())} value(s) beyond {tol}, largest |Δ| "
+            verdicts.append((float(delta[row]), f"column {column}: {int(bad.sum())} value(s) beyond {tol}, largest |Δ| "
                                       f"{delta[row]:.3g} at row {row} ({y[row]:.9g} -> {x[row]:.9g})"))
         worst = max(worst, largest)
     if verdicts:
-        size, detail = max(verdicts)
-        return Comparison(False, "; ".join(d for _, d in verdicts), size)
+        return Comparison(False, "; ".join(d for _, d in verdicts), max(size for size, _ in verdicts))
     return Comparison(True, f"equal within tolerance (largest |Δ| {worst:.3g})", worst)
 
 
