@@ -281,10 +281,12 @@ def simulated_set():
     return recorded_trajectories("simulated")
 
 
-@pytest.fixture(scope="module")
-def recorded_set():
-    """The same ten reaches read from data/raw/ (written by the generator with the same seeds;
-    test_simulated_set_follows_the_data_set checks that the two agree)."""
+@pytest.fixture(scope="module", params=["raw", pytest.param("simulated", marks=pytest.mark.slow)])
+def recorded_set(request):
+    """The ten reaches behind the data set: read from data/raw/ (fast), and generated in memory
+    (slow, ``make test-full``); the planning claims are checked on both."""
+    if request.param == "simulated":
+        return request.getfixturevalue("simulated_set")
     return recorded_trajectories("raw")
 
 
@@ -311,10 +313,6 @@ def test_simulated_set_follows_the_data_set(simulated_set):
     assert "generated in memory" in rec.note and str(SIMULATED_SEED) in rec.note
     assert np.all((rec.durations > 2.0) & (rec.durations < 4.5))     # "three or four seconds" of reach
     assert rec.frame().loc[dataset.NAMES[0], "rank"] == 1
-    raw = recorded_trajectories("raw")                 # what the fast tests plan from
-    assert raw.names == rec.names and raw.patterns == rec.patterns
-    np.testing.assert_allclose(raw.trajectories, rec.trajectories, rtol=0, atol=1e-9)
-    np.testing.assert_allclose(raw.durations, rec.durations, rtol=0, atol=1e-9)
 
 
 @pytest.mark.slow
