@@ -5,6 +5,7 @@
 #   make browser-test  the notebooks in JupyterLab in a real Chromium (tests/browser/, a few minutes)
 #   make figures ALPHA1=0.3 ALPHA2=0.8   notebook 04 at other thresholds; stamped files in build/figures/
 #   make bench         run benchmarks/, appending results to benchmarks/RESULTS.md
+#   make study         the paper's study on examples/study/ (results in examples/study/results/)
 #   make lock          re-resolve environment.txt on every supported Python (needs all of them)
 # Each target creates .venv from environment.txt if it is missing or stale
 # (VENV=/some/dir puts the environment elsewhere).
@@ -48,12 +49,12 @@ NOTEBOOKS := $(sort $(wildcard notebooks/[0-9][0-9]_*.ipynb))
 export PYTHONHASHSEED := 0
 # The non-interactive backend only where nothing is looked at; `make lab` kernels get the
 # inline backend, so figures show in JupyterLab.
-unit notebooks reproduce figures bench raw-data: export MPLBACKEND := Agg
+unit notebooks reproduce figures bench raw-data study: export MPLBACKEND := Agg
 INLINE_BACKEND := module://matplotlib_inline.backend_inline
 CHROMIUM ?= /usr/bin/chromium
 
 .PHONY: venv test unit notebooks reproduce lab bench check-figures raw-data clean git-filters \
-        browser-test browser-notice figures lock which-python supported-pythons
+        browser-test browser-notice figures lock which-python supported-pythons study example-study
 
 venv: $(STAMP)
 
@@ -167,6 +168,12 @@ bench: $(STAMP)
 
 raw-data: $(STAMP)
 	$(BIN)/python scripts/make_raw_data.py
+
+study: $(STAMP)
+	$(BIN)/python -m cpnet_lab study examples/study --out examples/study/results
+
+example-study: $(STAMP)
+	$(BIN)/python scripts/make_example_study.py
 
 clean:
 	rm -rf build .pytest_cache

@@ -1,6 +1,13 @@
-"""Command line: ``python -m cpnet_lab reproduce [--alpha1 A] [--alpha2 B] [--source S]``.
+"""Command line.
 
-Prints Table 2 (the rows the paper prints) and the optimal outcome.
+``python -m cpnet_lab reproduce [--alpha1 A] [--alpha2 B] [--source S]`` prints Table 2 (the rows
+the paper prints) and the optimal outcome.
+
+``python -m cpnet_lab study DIR [--out OUT] [--alpha1 A] [--alpha2 B] [--judge NAME]`` runs the
+paper's study on a study folder (:func:`cpnet_lab.study.run_study`) and writes every result to
+OUT (default ``DIR/results``).
+
+Both exit with status 2 and ``error: ...`` on stderr on a cpnet_lab error.
 """
 
 from __future__ import annotations
@@ -12,7 +19,7 @@ from cpnet_lab.errors import CpnetLabError
 
 
 def main(argv=None) -> int:
-    """Command-line entry point: ``python -m cpnet_lab reproduce [--alpha1 A] [--alpha2 B]``; returns the exit status."""
+    """Command-line entry point (``reproduce`` or ``study``); returns the exit status."""
     from cpnet_lab.reproduction import dataset
 
     parser = argparse.ArgumentParser(prog="python -m cpnet_lab",
@@ -23,7 +30,17 @@ def main(argv=None) -> int:
     rep.add_argument("--alpha2", type=float, default=dataset.ALPHA2)
     rep.add_argument("--source", choices=("auto", "raw", "dataset"), default="auto")
     rep.add_argument("--all-rows", action="store_true", help="also print the unprinted CPT rows")
+    study = sub.add_parser("study", help="run the paper's study on a study folder and write every result")
+    study.add_argument("folder", metavar="DIR", help="study folder (study.toml, recordings/, judgments/)")
+    study.add_argument("--out", default=None, help="output folder (default DIR/results)")
+    study.add_argument("--alpha1", type=float, default=None, help="Alg. 2 threshold (default: study.toml's)")
+    study.add_argument("--alpha2", type=float, default=None, help="Alg. 2 threshold (default: study.toml's)")
+    study.add_argument("--judge", default=None, help="use only this judge (the stem of their judgments CSV)")
+    study.add_argument("--no-progress", action="store_true", help="no progress bar")
+    study.add_argument("--no-figures", action="store_true", help="write no figures (faster)")
     args = parser.parse_args(argv)
+    if args.command == "study":
+        return _study(args)
     from cpnet_lab.reproduction.pipeline import reproduce_paper
 
     try:
@@ -38,6 +55,24 @@ def main(argv=None) -> int:
     print("Table 2:")
     print(table[["Variable", "Condition", "Preference"]].to_string(index=False))
     print(f"optimum: {result.optimum}")
+    return 0
+
+
+def _study(args) -> int:
+    from cpnet_lab.study import run_study
+
+    try:
+        result = run_study(args.folder, out=args.out, alpha1=args.alpha1, alpha2=args.alpha2, judge=args.judge,
+                           progress=not args.no_progress, figures=not args.no_figures)
+    except CpnetLabError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(f"{len(result.encodings)} recordings, {len(result.judgments)} judgments -> {len(result.database)} "
+          f"comparisons; alpha1 = {result.alpha1:g}, alpha2 = {result.alpha2:g}")
+    print(f"structure: {result.learned.structure.label()}")
+    print(f"optimum: {result.optimum}")
+    print(f"contradictions: {len(result.contradictions)}; intransitive triples: {len(result.intransitive)}")
+    print(f"wrote {len(result.files)} files to {result.out} (see report.md)")
     return 0
 
 

@@ -109,17 +109,51 @@ def read_scores(path) -> list[tuple[str, str, float]]:
     return out
 
 
-def read_judgments(path, names) -> list[tuple[str, str]]:
+def read_judgments(path, names, repeats: str = "error") -> list[tuple[str, str]]:
     """Rows ``(better, worse)`` of a judgments CSV, checked against the trajectory ``names``.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        CSV with a header holding ``better`` and ``worse`` (trajectory names); further
+        columns are allowed and ignored.
+    names : iterable of str
+        The known trajectory names.
+    repeats : {"error", "keep"}, optional
+        A pair judged a second time (either way round) is an error, or is kept.
+
+    Returns
+    -------
+    list of (str, str)
+        In file order.
 
     Raises
     ------
     DataFileError
-        Missing header, an unknown name, a self-comparison, or a pair judged twice.
+        Missing file or header, an unknown name, a self-comparison, or (``repeats="error"``)
+        a pair judged twice; the message names the file and row.
+    InputError
+        An unknown ``repeats``.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = pathlib.Path(tmp) / "judge.csv"
+    ...     _ = path.write_text("better,worse,note\\nA,B,x\\nB,A,y\\n")
+    ...     read_judgments(path, ["A", "B"], repeats="keep")
+    [('A', 'B'), ('B', 'A')]
     """
+    if repeats not in ("error", "keep"):
+        raise InputError(f"repeats must be 'error' or 'keep', got {repeats!r}")
     path = Path(path)
-    with path.open(newline="", encoding="utf-8") as handle:
-        rows = list(csv.DictReader(handle))
+    if not path.is_file():
+        raise DataFileError(f"{path}: judgments file not found")
+    try:
+        with path.open(newline="", encoding="utf-8-sig") as handle:
+            rows = list(csv.DictReader(handle))
+    except (UnicodeDecodeError, csv.Error) as exc:
+        raise DataFileError(f"{path}: not a UTF-8 CSV file ({exc})") from None
     if not rows or not {"better", "worse"} <= set(rows[0]):
         raise DataFileError(f"{path}: expected a header with columns better,worse and at least one row")
     known, seen, out = set(names), set(), []
@@ -132,7 +166,7 @@ def read_judgments(path, names) -> list[tuple[str, str]]:
         if better == worse:
             raise DataFileError(f"{path}: row {k} compares {better!r} with itself")
         key = frozenset((better, worse))
-        if key in seen:
+        if key in seen and repeats == "error":
             raise DataFileError(f"{path}: row {k} judges the pair {better}, {worse} a second time")
         seen.add(key)
         out.append((better, worse))

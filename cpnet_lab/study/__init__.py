@@ -1,0 +1,30 @@
+"""Stage 8: the paper's study on a lab's own people — a study folder in, every result out.
+
+Modules: :mod:`~cpnet_lab.study.folder` (the study folder: ``study.toml``, ``recordings/``,
+``judgments/``), :mod:`~cpnet_lab.study.run` (:func:`run_study`, the whole chain),
+:mod:`~cpnet_lab.study.output` (the output folder, its manifest and files),
+:mod:`~cpnet_lab.study.report` (``report.md``) and :mod:`~cpnet_lab.study.plots` (the figures).
+The command line is ``python -m cpnet_lab study DIR``.
+
+Examples
+--------
+>>> from cpnet_lab.study import CONFIG_KEYS, run_study
+>>> CONFIG_KEYS
+('marker', 'up', 'forward', 'alpha1', 'alpha2', 'preprocessing')
+"""
+
+from __future__ import annotations
+
+from cpnet_lab.study import folder, run, output, report
+from cpnet_lab.study.folder import (
+    CONFIG_FILE, RECORDINGS_DIR, JUDGMENTS_DIR, CONFIG_KEYS, StudyConfig, read_config, list_recordings, read_judges,
+)
+from cpnet_lab.study.run import StudyResult, run_study, pool_judgments, intransitive_triples, alpha_range
+from cpnet_lab.study.output import MANIFEST, RESULT_FILES, check_out
+
+__all__ = [
+    "folder", "run", "output", "report",
+    "CONFIG_FILE", "RECORDINGS_DIR", "JUDGMENTS_DIR", "CONFIG_KEYS", "StudyConfig", "read_config",
+    "list_recordings", "read_judges", "StudyResult", "run_study", "pool_judgments", "intransitive_triples",
+    "alpha_range", "MANIFEST", "RESULT_FILES", "check_out",
+]

@@ -1,0 +1,273 @@
+"""A study folder: ``study.toml``, ``recordings/`` and ``judgments/``, read and checked.
+
+Layout (the names are fixed)::
+
+    my_study/
+      study.toml      optional: marker, up, forward, alpha1, alpha2, [preprocessing]
+      recordings/     one file per reach, any supported format; the reach's name is the file stem
+      judgments/      one CSV per judge, columns better,worse (reach names), more columns allowed
+
+:func:`read_config` reads ``study.toml`` (stdlib :mod:`tomllib`), :func:`list_recordings`
+the recordings and :func:`read_judges` the judgments (each file through
+:func:`cpnet_lab.reproduction.sources.read_judgments`).  Every problem is a
+:class:`~cpnet_lab.errors.InputError` or :class:`~cpnet_lab.errors.DataFileError`
+naming the file, key or value; nothing is ever written here.
+"""
+
+from __future__ import annotations
+
+import inspect
+import re
+import tomllib
+from dataclasses import dataclass, field
+from numbers import Real
+from pathlib import Path
+
+import numpy as np
+
+from cpnet_lab.errors import InputError
+from cpnet_lab.reproduction import dataset
+from cpnet_lab.reproduction.sources import read_judgments
+
+__all__ = ["CONFIG_FILE", "RECORDINGS_DIR", "JUDGMENTS_DIR", "CONFIG_KEYS", "KINECT_EXTENSIONS",
+           "MARKER_EXTENSIONS", "StudyConfig", "read_config", "check_alpha", "list_recordings",
+           "read_judges", "reader_options", "natural_key"]
+
+CONFIG_FILE = "study.toml"
+RECORDINGS_DIR = "recordings"
+JUDGMENTS_DIR = "judgments"
+#: The keys ``study.toml`` may hold.
+CONFIG_KEYS = ("marker", "up", "forward", "alpha1", "alpha2", "preprocessing")
+#: Extensions of the Kinect-style formats (wrist joint chosen by the reader, camera axes).
+KINECT_EXTENSIONS = (".json", ".csv")
+#: Extensions of the marker formats (``marker``, ``up`` and ``forward`` apply).
+MARKER_EXTENSIONS = (".c3d", ".trc")
+_AXIS = re.compile(r"^[+-][xyz]$")
+
+
+@dataclass(frozen=True)
+class StudyConfig:
+    """The settings of a study (``study.toml`` and its defaults).
+
+    Attributes
+    ----------
+    marker : str or None
+        Wrist marker of C3D / TRC / Vicon files (None: the reader's default).
+    up, forward : str
+        Lab axes as signed axis names (``"+z"``, ``"-y"``, ...), defaults ``"+z"``, ``"+x"``.
+    alpha1, alpha2 : float
+        Thresholds of Alg. 2 (defaults :data:`cpnet_lab.reproduction.dataset.ALPHA1` / ``ALPHA2``).
+    preprocessing : dict
+        Keyword arguments of :func:`cpnet_lab.load_trajectory` (``filter``, ``radius``, ...).
+    source : str
+        Where the settings came from (the file, or "defaults").
+    """
+
+    marker: str | None = None
+    up: str = "+z"
+    forward: str = "+x"
+    alpha1: float = dataset.ALPHA1
+    alpha2: float = dataset.ALPHA2
+    preprocessing: dict = field(default_factory=dict)
+    source: str = "defaults"
+
+
+def check_alpha(name: str, value, where: str = "") -> float:
+    """``value`` as a float in [0, 1]; :class:`InputError` naming ``name`` otherwise.
+
+    Examples
+    --------
+    >>> check_alpha("alpha1", 0.3)
+    0.3
+    >>> check_alpha("alpha2", "0.7")
+    Traceback (most recent call last):
+    ...
+    cpnet_lab.errors.InputError: alpha2 must be a number in [0, 1], got '0.7'
+    """
+    if isinstance(value, bool) or not isinstance(value, Real) or not np.isfinite(float(value)) \
+            or not 0.0 <= float(value) <= 1.0:
+        raise InputError(f"{where}{name} must be a number in [0, 1], got {value!r}")
+    return float(value)
+
+
+def _preprocessing_keys() -> list[str]:
+    from cpnet_lab.recordings.preprocessing import process_frame
+
+    return [name for name, p in inspect.signature(process_frame).parameters.items()
+            if p.kind is inspect.Parameter.KEYWORD_ONLY]
+
+
+def read_config(folder) -> StudyConfig:
+    """The study's settings: ``study.toml`` if present, else the defaults.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        The study folder.
+
+    Returns
+    -------
+    StudyConfig
+
+    Raises
+    ------
+    InputError
+        A file that is not TOML, an unknown key (the message lists the allowed ones), a value of
+        the wrong type, an axis that is not ``+x``/``-y``/..., ``up`` and ``forward`` on one axis,
+        an alpha outside [0, 1] or an unknown ``[preprocessing]`` key.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     _ = (pathlib.Path(tmp) / "study.toml").write_text('up = "+y"\\n[preprocessing]\\nradius = 2\\n')
+    ...     config = read_config(tmp)
+    >>> config.up, config.forward, config.preprocessing
+    ('+y', '+x', {'radius': 2})
+    """
+    path = Path(folder) / CONFIG_FILE
+    if not path.exists():
+        return StudyConfig()
+    try:
+        with path.open("rb") as handle:
+            data = tomllib.load(handle)
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise InputError(f"{path}: not a TOML file ({exc})") from None
+    where = f"{path}: "
+    unknown = sorted(set(data) - set(CONFIG_KEYS))
+    if unknown:
+        raise InputError(f"{where}unknown key(s) {unknown}; allowed: {', '.join(CONFIG_KEYS)}")
+    marker = data.get("marker")
+    if marker is not None and (not isinstance(marker, str) or not marker.strip()):
+        raise InputError(f"{where}marker must be a marker name (a non-empty string), got {marker!r}")
+    axes = {}
+    for key, default in (("up", "+z"), ("forward", "+x")):
+        value = data.get(key, default)
+        if not isinstance(value, str) or not _AXIS.match(value):
+            raise InputError(f"{where}{key} must be a signed axis name such as '+z' or '-x', got {value!r}")
+        axes[key] = value
+    if axes["up"][1] == axes["forward"][1]:
+        raise InputError(f"{where}up = {axes['up']!r} and forward = {axes['forward']!r} are on the same axis")
+    alphas = {k: check_alpha(k, data[k], where) for k in ("alpha1", "alpha2") if k in data}
+    pre = data.get("preprocessing", {})
+    if not isinstance(pre, dict):
+        raise InputError(f"{where}preprocessing must be a table [preprocessing], got {pre!r}")
+    allowed = _preprocessing_keys()
+    bad = sorted(set(pre) - set(allowed))
+    if bad:
+        hint = " (marker, up and forward are top-level keys)" if set(bad) & {"marker", "up", "forward"} else ""
+        raise InputError(f"{where}unknown [preprocessing] key(s) {bad}{hint}; allowed: {', '.join(allowed)}")
+    return StudyConfig(marker=marker, up=axes["up"], forward=axes["forward"],
+                       alpha1=alphas.get("alpha1", dataset.ALPHA1), alpha2=alphas.get("alpha2", dataset.ALPHA2),
+                       preprocessing=dict(pre), source=str(path))
+
+
+def _supported_extensions() -> tuple:
+    from cpnet_lab.recordings import readers
+
+    marker = tuple(e for e in MARKER_EXTENSIONS if _reads_marker_formats(readers))
+    return KINECT_EXTENSIONS + marker
+
+
+def _reads_marker_formats(readers) -> bool:
+    """Whether the installed readers take C3D / TRC files (``marker=`` keyword)."""
+    return any(key in getattr(readers, "FORMATS", {}) for key in ("c3d", "trc"))
+
+
+def list_recordings(folder) -> dict:
+    """The study's recordings, ``{name: path}`` in natural order of the names (the file stems).
+
+    Raises
+    ------
+    InputError
+        No ``recordings/`` folder, a file of an unsupported format, two files with one stem
+        (e.g. ``T1.json`` and ``T1.csv``), or fewer than two recordings.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     (pathlib.Path(tmp) / "recordings").mkdir()
+    ...     _ = (pathlib.Path(tmp) / "recordings" / "A.csv").write_text("t,x,y,z\\n")
+    ...     list_recordings(tmp)
+    Traceback (most recent call last):
+    ...
+    cpnet_lab.errors.InputError: ...recordings: 1 recording (A.csv); a study needs at least two
+    """
+    directory = Path(folder) / RECORDINGS_DIR
+    if not directory.is_dir():
+        raise InputError(f"{directory}: no recordings folder (one file per reach, the name is the file stem)")
+    supported = _supported_extensions()
+    found: dict[str, Path] = {}
+    for path in sorted(directory.iterdir()):
+        if path.name.startswith(".") or path.is_dir():
+            continue
+        if path.suffix.lower() not in supported:
+            raise InputError(f"{path}: unsupported recording format {path.suffix!r}; supported: "
+                             f"{', '.join(supported)}")
+        if path.stem in found:
+            raise InputError(f"{path}: a second recording named {path.stem!r} (also {found[path.stem].name}); "
+                             "the reach's name is the file stem, so stems must differ")
+        found[path.stem] = path
+    if len(found) < 2:
+        listing = ", ".join(p.name for p in found.values()) or "none"
+        raise InputError(f"{directory}: {len(found)} recording{'s' if len(found) != 1 else ''} ({listing}); "
+                         "a study needs at least two")
+    return {name: found[name] for name in sorted(found, key=natural_key)}
+
+
+def natural_key(name: str) -> list:
+    """Sort key putting ``T2`` before ``T10``.
+
+    Examples
+    --------
+    >>> sorted(["T10", "T2", "T1"], key=natural_key)
+    ['T1', 'T2', 'T10']
+    """
+    return [(0, int(p), "") if p.isdigit() else (1, 0, p) for p in re.split(r"(\d+)", name)]
+
+
+def read_judges(folder, names, judge: str | None = None) -> dict:
+    """The judgments of every judge (or of ``judge``), ``{judge: [(better, worse), ...]}``.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        The study folder.
+    names : iterable of str
+        The reach names (:func:`list_recordings`).
+    judge : str, optional
+        A judge's name (the stem of their CSV); default all judges, pooled by the caller.
+
+    Raises
+    ------
+    InputError
+        No ``judgments/`` folder or no CSV in it, an unknown ``judge``.
+    DataFileError
+        A file without the ``better,worse`` header, a name that is not a reach, a reach judged
+        against itself (:func:`~cpnet_lab.reproduction.sources.read_judgments`).
+    """
+    directory = Path(folder) / JUDGMENTS_DIR
+    if not directory.is_dir():
+        raise InputError(f"{directory}: no judgments folder (one CSV per judge, columns better,worse)")
+    files = {p.stem: p for p in sorted(directory.glob("*.csv")) if not p.name.startswith(".")}
+    if not files:
+        raise InputError(f"{directory}: no judgments (*.csv, one per judge, columns better,worse)")
+    if judge is not None:
+        if not isinstance(judge, str) or judge not in files:
+            raise InputError(f"judge {judge!r} has no judgments file in {directory}; judges: {sorted(files)}")
+        files = {judge: files[judge]}
+    names = list(names)
+    return {who: read_judgments(path, names, repeats="keep") for who, path in files.items()}
+
+
+def reader_options(path: Path, config: StudyConfig) -> dict:
+    """Keywords of :func:`cpnet_lab.load_trajectory` for one recording: the ``[preprocessing]``
+    options, plus ``marker``, ``up`` and ``forward`` for the marker formats (C3D, TRC)."""
+    options = dict(config.preprocessing)
+    if path.suffix.lower() in MARKER_EXTENSIONS:
+        if config.marker is not None:
+            options["marker"] = config.marker
+        options["up"] = config.up
+        options["forward"] = config.forward
+    return options

@@ -1,0 +1,203 @@
+"""Writing a study's results: the output folder, its manifest, and every file.
+
+The output folder holds only what :func:`write_study` wrote: its manifest
+(:data:`MANIFEST`, one ``sha256  path`` line per file) lists them, and a folder with any other
+file, or with a listed file changed since, is refused (:func:`check_out`) — nothing foreign is
+ever overwritten or deleted.  Files are written to a temporary folder beside the output and
+moved in at the end, so a failed run leaves the output as it was.  Every file is
+byte-reproducible: fixed float formats, LF line ends, PNGs without dates.
+
+Files (:data:`RESULT_FILES`): ``encodings.csv``, ``comparisons.csv``, ``cpnet.json``,
+``cpnet.xml`` (CRISNER), ``cpt.csv``, ``cpt.tex``, ``optimum.txt``, ``optimal_trajectory.csv``,
+``kr210_joint_trajectory.csv``, ``human_arm_joint_trajectory.csv``, ``figures/*.png`` and
+``report.md``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+from cpnet_lab.errors import InputError
+from cpnet_lab.study import folder as study_folder
+
+__all__ = ["MANIFEST", "RESULT_FILES", "FLOAT_FORMAT", "check_out", "read_manifest", "write_study"]
+
+#: The manifest of an output folder: the files this package wrote there, with their SHA-256.
+MANIFEST = "MANIFEST.sha256"
+#: The result files (figures go to ``figures/``).
+RESULT_FILES = ("encodings.csv", "comparisons.csv", "cpnet.json", "cpnet.xml", "cpt.csv", "cpt.tex",
+                "optimum.txt", "optimal_trajectory.csv", "kr210_joint_trajectory.csv",
+                "human_arm_joint_trajectory.csv", "report.md")
+#: printf format of every float written to CSV.
+FLOAT_FORMAT = "%.9g"
+
+
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def read_manifest(out: Path) -> dict:
+    """``{relative path: sha256}`` of an output folder's manifest ({} without one).
+
+    Raises
+    ------
+    InputError
+        A manifest line that is not ``<64 hex digits>  <path>``.
+    """
+    path = Path(out) / MANIFEST
+    if not path.is_file():
+        return {}
+    listed = {}
+    for k, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+        digest, sep, name = line.partition("  ")
+        if not sep or len(digest) != 64 or not name:
+            raise InputError(f"{path}: line {k} is not '<sha256>  <file>'; this folder's manifest is damaged, "
+                             "choose another output folder")
+        listed[name] = digest
+    return listed
+
+
+def _inside(path: Path, parent: Path) -> bool:
+    path, parent = path.resolve(), parent.resolve()
+    return path == parent or parent in path.parents
+
+
+def check_out(folder, out=None) -> Path:
+    """The output folder of a study, checked before anything is computed or written.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        The study folder.
+    out : str or pathlib.Path, optional
+        Default ``folder/results``.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    InputError
+        ``out`` is not a path, is a file, lies in ``recordings/`` or ``judgments/`` (or holds them),
+        or holds a file this package did not write there or one changed since (the message names it).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     (pathlib.Path(tmp) / "out").mkdir()
+    ...     _ = (pathlib.Path(tmp) / "out" / "notes.txt").write_text("mine")
+    ...     check_out(tmp, pathlib.Path(tmp) / "out")
+    Traceback (most recent call last):
+    ...
+    cpnet_lab.errors.InputError: ...: the output folder holds files the study command did not write (notes.txt); choose another --out (nothing was written)
+    """
+    folder = Path(folder)
+    if out is None:
+        out = folder / "results"
+    elif isinstance(out, bool) or not isinstance(out, (str, os.PathLike)):
+        raise InputError(f"out must be a path to a folder, got {out!r}")
+    out = Path(out)
+    for sub in (study_folder.RECORDINGS_DIR, study_folder.JUDGMENTS_DIR):
+        protected = folder / sub
+        if _inside(out, protected) or (protected.exists() and _inside(protected, out)):
+            raise InputError(f"{out}: the output folder may not be inside or hold {protected}; the study "
+                             "never writes there")
+    if out.exists() and not out.is_dir():
+        raise InputError(f"{out}: exists and is not a folder")
+    if not out.exists():
+        return out
+    listed = read_manifest(out)
+    present = sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file() or p.is_symlink())
+    foreign = [p for p in present if p != MANIFEST and p not in listed]
+    if foreign:
+        shown = ", ".join(foreign[:5]) + (" …" if len(foreign) > 5 else "")
+        raise InputError(f"{out}: the output folder holds files the study command did not write ({shown}); "
+                         "choose another --out (nothing was written)")
+    changed = [p for p in present if p in listed and ((out / p).is_symlink() or _sha256(out / p) != listed[p])]
+    if changed:
+        raise InputError(f"{out}: {', '.join(changed[:5])} changed since the study command wrote "
+                         f"{'it' if len(changed) == 1 else 'them'}; move {'it' if len(changed) == 1 else 'them'} "
+                         "away or choose another --out (nothing was written)")
+    return out
+
+
+def _csv(frame, path: Path) -> None:
+    frame.to_csv(path, index=False, float_format=FLOAT_FORMAT, lineterminator="\n")
+
+
+def _write_all(result, tmp: Path, bar, figures: bool) -> list[str]:
+    """Write every file of ``result`` below ``tmp``; return their relative paths."""
+    import pandas as pd
+
+    from cpnet_lab.planning import joint_trajectory_frame, optimal_trajectory_frame
+    from cpnet_lab.study import plots, report
+
+    if figures:
+        (tmp / "figures").mkdir()
+    _csv(result.encodings, tmp / "encodings.csv")
+    comparisons = pd.DataFrame({"better": [b for b, _ in result.database.labels],
+                                "worse": [w for _, w in result.database.labels],
+                                "better_code": [b for b, _ in result.database.pairs()],
+                                "worse_code": [w for _, w in result.database.pairs()]})
+    _csv(comparisons, tmp / "comparisons.csv")
+    result.cpnet.write_json(tmp / "cpnet.json")
+    result.cpnet.write_xml(tmp / "cpnet.xml")
+    table = result.table2.copy()
+    table["evidence"] = table["evidence"].astype(str)
+    _csv(table, tmp / "cpt.csv")
+    (tmp / "cpt.tex").write_text(table.drop(columns=["evidence"]).to_latex(index=False), encoding="utf-8",
+                                 newline="\n")
+    lines = [result.optimum, f"structure: {result.learned.structure.label()}",
+             f"alpha1 = {result.alpha1:g}, alpha2 = {result.alpha2:g}"]
+    (tmp / "optimum.txt").write_text("\n".join(lines) + "\n", encoding="utf-8", newline="\n")
+    if result.trajectory is not None:
+        _csv(optimal_trajectory_frame(result.trajectory), tmp / "optimal_trajectory.csv")
+        _csv(joint_trajectory_frame(result.kr210), tmp / "kr210_joint_trajectory.csv")
+        _csv(joint_trajectory_frame(result.human_arm), tmp / "human_arm_joint_trajectory.csv")
+    bar.set_postfix_str("figures")
+    drawn = plots.figure_set(result) if figures else {}
+    for stem, fig in drawn.items():
+        plots.write_png(fig, tmp / "figures" / f"{stem}.png")
+    bar.update()
+    (tmp / "report.md").write_text(report.report_markdown(result, [f"figures/{s}.png" for s in drawn]),
+                                   encoding="utf-8", newline="\n")
+    return sorted(p.relative_to(tmp).as_posix() for p in tmp.rglob("*") if p.is_file())
+
+
+def write_study(result, out: Path, bar, figures: bool = True) -> list[Path]:
+    """Write every result file to ``out`` (checked again first), with its manifest.
+
+    ``bar`` is a tqdm progress bar (one step for the figures); ``figures=False`` writes no figure.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written, sorted, the manifest last.
+    """
+    out = check_out(result.folder, out)
+    parent = out.resolve().parent
+    parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}-", dir=parent))
+    try:
+        written = _write_all(result, tmp, bar, figures)
+        old = read_manifest(out) if out.exists() else {}
+        out.mkdir(exist_ok=True)
+        if figures:
+            (out / "figures").mkdir(exist_ok=True)
+        for name in written:
+            os.replace(tmp / name, out / name)
+        for name in sorted(set(old) - set(written)):      # our own files of an earlier run
+            stale = out / name
+            if stale.is_file():
+                stale.unlink()
+        manifest = "".join(f"{_sha256(out / name)}  {name}\n" for name in written)
+        (out / MANIFEST).write_text(manifest, encoding="utf-8", newline="\n")
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return [out / name for name in written] + [out / MANIFEST]

@@ -1,0 +1,422 @@
+"""The whole paper on a lab's own study: :func:`run_study` and its :class:`StudyResult`.
+
+read, segment, filter, resample and encode every recording (§2.3,
+:func:`cpnet_lab.recordings.preprocessing.process_recording`) → pool the judges' comparisons
+into a :class:`~cpnet_lab.learning.PreferenceDatabase` → learn the structure and the CPTs
+(Alg. 2, Alg. 3, :func:`~cpnet_lab.learning.learn_cpnet`) → the optimum (forward sweep) →
+the minimum-jerk reach with that code (:func:`~cpnet_lab.planning.decode_minimum_jerk`) →
+its replay on the KR210 (closed-form IK) and on the human arm
+(:func:`~cpnet_lab.planning.replay`) → the files (:mod:`cpnet_lab.study.output`).
+
+Examples
+--------
+>>> from cpnet_lab.study.run import pool_judgments
+>>> pool_judgments({"ann": [("A", "B"), ("B", "C")]}, {"A": "110", "B": "011", "C": "000"})[0]
+[('110', '011'), ('011', '000')]
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections import Counter
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from cpnet_lab.arm import solve_ik_kr210
+from cpnet_lab.errata import Erratum
+from cpnet_lab.errors import InputError, RecordingError
+from cpnet_lab.learning import PreferenceDatabase, alpha_phase_map, learn_cpnet, table2
+from cpnet_lab.planning import (DEFAULT_MARGIN, DEFAULT_RATE, decode_minimum_jerk, map_to_robot, replay)
+from cpnet_lab.recordings.encoding import encode, encoding_margins, pattern_to_string
+from cpnet_lab.recordings.preprocessing import process_recording
+from cpnet_lab.study import folder as study_folder
+from cpnet_lab.study.folder import natural_key
+
+__all__ = ["StudyResult", "run_study", "pool_judgments", "intransitive_triples", "alpha_range",
+           "PHASE_GRID", "ERRATA"]
+
+#: The (alpha1, alpha2) grid of the phase map: 0, 0.01, ..., 1 on both axes.
+PHASE_GRID = np.round(np.linspace(0.0, 1.0, 101), 2)
+
+
+@dataclass
+class StudyResult:
+    """Everything :func:`run_study` computed and wrote.
+
+    Attributes
+    ----------
+    folder : pathlib.Path
+        The study folder.
+    config : cpnet_lab.study.folder.StudyConfig
+    reaches : dict of str to ProcessedReach
+        Every recording through the §2.3 chain, by name.
+    encodings : pandas.DataFrame
+        One row per reach: ``name``, ``file``, ``code`` (nine bits), ``margin_mm`` (smallest
+        |Q_i − r_i|), ``start_s``, ``end_s``, ``duration_s`` (detected reach), ``warnings``.
+    judgments : pandas.DataFrame
+        Every judgment read: ``judge``, ``row``, ``better``, ``worse``, ``better_code``, ``worse_code``.
+    database : PreferenceDatabase
+        The pooled comparisons of codes (see :func:`pool_judgments`).
+    cpnet : cpnet_lab.cpnet.network.CPNet
+        The learned net; ``cpnet.diagnostics`` the learner's result.
+    table2 : pandas.DataFrame
+        The CPT rows in Table 2's layout (:func:`cpnet_lab.learning.table2`).
+    optimum : str
+        Nine bits (``?`` where the CPTs leave a bit undetermined).
+    contradictions : tuple of (str, str)
+        Reach pairs ``(a, b)`` judged both ``a ≻ b`` and ``b ≻ a`` (judges pooled), sorted.
+    intransitive : tuple of (str, str, str)
+        Reach triples ``(a, b, c)`` judged ``a ≻ b ≻ c ≻ a`` (majority of each pair), sorted.
+    notes : tuple of str
+        What was dropped while pooling (same-code pairs, ties at the code level).
+    decoding : JerkDecoding or None
+        The minimum-jerk reach with the optimum's code (None when the optimum has a ``?``).
+    trajectory : SmoothPath or None
+        ``decoding.path``: the decoded optimal path at 1 kHz (m, D0-relative, Kinect axes).
+    kr210, human_arm : Replay or None
+        Its replay on the KR210 (closed-form IK, :func:`~cpnet_lab.arm.solve_ik_kr210`) and on the
+        human arm (damped least squares).
+    phase : dict
+        ``alpha1``, ``alpha2`` (grids), ``codes``, ``labels`` (:func:`~cpnet_lab.learning.alpha_phase_map`)
+        and ``label`` (the study's structure).
+    alpha_range : dict
+        :func:`alpha_range`.
+    alpha1, alpha2 : float
+    out : pathlib.Path
+        The output folder.
+    files : list of pathlib.Path
+        The files written, sorted.
+    """
+
+    folder: Path
+    config: object
+    reaches: dict
+    encodings: object
+    judgments: object
+    database: PreferenceDatabase
+    cpnet: object
+    table2: object
+    optimum: str
+    contradictions: tuple
+    intransitive: tuple
+    notes: tuple
+    decoding: object
+    trajectory: object
+    kr210: object
+    human_arm: object
+    phase: dict
+    alpha_range: dict
+    alpha1: float
+    alpha2: float
+    out: Path | None = None
+    files: list = field(default_factory=list)
+
+    @property
+    def learned(self):
+        """The learner's result (structure, CPTs, diagnostics) behind :attr:`cpnet`."""
+        return self.cpnet.diagnostics
+
+    @property
+    def replays(self) -> dict:
+        """``{"KR210": Replay, "human arm": Replay}`` (empty without a decoded optimum)."""
+        return {} if self.kr210 is None else {"KR210": self.kr210, "human arm": self.human_arm}
+
+    @property
+    def trajectories(self) -> dict:
+        """``{name: (11, 3) trajectory}`` of the reaches (m, D0-relative, Kinect axes)."""
+        return {name: reach.trajectory for name, reach in self.reaches.items()}
+
+
+def pool_judgments(judges: dict, codes: dict):
+    """Pool the judges' comparisons of reaches into comparisons of codes.
+
+    Each unordered pair of codes gets the direction most judgments of reaches with those codes
+    give; a tie (as many judgments each way) gives no comparison, and a judgment of two reaches
+    with one code says nothing about the codes and is left out.
+
+    Parameters
+    ----------
+    judges : dict of str to list of (str, str)
+        ``{judge: [(better, worse), ...]}`` (reach names).
+    codes : dict of str to str
+        ``{reach: nine bits}``.
+
+    Returns
+    -------
+    pairs : list of (str, str)
+        ``(better code, worse code)``, in order of first judgment.
+    labels : list of (str, str)
+        The reaches of the first judgment behind each pair.
+    notes : list of str
+        One sentence per kind of judgment left out.
+
+    Examples
+    --------
+    >>> codes = {"A": "100", "B": "010", "C": "010", "D": "001"}
+    >>> pool_judgments({"j": [("A", "B"), ("C", "A"), ("A", "C"), ("B", "C"), ("A", "D")]}, codes)
+    ([('100', '010'), ('100', '001')], [('A', 'B'), ('A', 'D')], ['1 judgment compares reaches with one code (B ≻ C, code 010) and is left out'])
+    """
+    votes: Counter = Counter()
+    first: dict = {}
+    same = []
+    for pairs in judges.values():
+        for better, worse in pairs:
+            cb, cw = codes[better], codes[worse]
+            if cb == cw:
+                same.append(f"{better} ≻ {worse}, code {cb}")
+                continue
+            votes[(cb, cw)] += 1
+            first.setdefault(frozenset((cb, cw)), (cb, cw, better, worse))
+    pairs, labels, tied = [], [], []
+    for key, (cb, cw, better, worse) in first.items():
+        forward, backward = votes[(cb, cw)], votes[(cw, cb)]
+        if forward == backward:
+            tied.append(f"{cb} vs {cw}: {forward} each way")
+            continue
+        if forward > backward:
+            pairs.append((cb, cw))
+            labels.append((better, worse))
+        else:
+            pairs.append((cw, cb))
+            labels.append((worse, better))
+    notes = []
+    if same:
+        notes.append(f"{len(same)} judgment{'s' if len(same) > 1 else ''} compare{'s' if len(same) == 1 else ''} "
+                     f"reaches with one code ({'; '.join(same[:5])}{' …' if len(same) > 5 else ''}) and "
+                     f"{'is' if len(same) == 1 else 'are'} left out")
+    if tied:
+        notes.append(f"{len(tied)} pair{'s' if len(tied) > 1 else ''} of codes judged as often each way "
+                     f"({'; '.join(tied[:5])}{' …' if len(tied) > 5 else ''}) give no comparison")
+    return pairs, labels, notes
+
+
+def _contradictions(judges: dict) -> tuple:
+    seen = {(b, w) for pairs in judges.values() for b, w in pairs}
+    found = {tuple(sorted((b, w), key=natural_key)) for b, w in seen if (w, b) in seen}
+    return tuple(sorted(found, key=lambda p: (natural_key(p[0]), natural_key(p[1]))))
+
+
+def intransitive_triples(judges: dict) -> tuple:
+    """Reach triples ``(a, b, c)`` with ``a ≻ b``, ``b ≻ c`` and ``c ≻ a`` by majority of the judgments.
+
+    Each triple starts at its naturally smallest name; pairs judged as often each way have no
+    direction.
+
+    Examples
+    --------
+    >>> intransitive_triples({"j": [("B", "C"), ("C", "A"), ("A", "B"), ("A", "D")]})
+    (('A', 'B', 'C'),)
+    """
+    votes: Counter = Counter()
+    for pairs in judges.values():
+        votes.update(pairs)
+    beats = {}
+    for (b, w), n in votes.items():
+        if n > votes[(w, b)]:
+            beats.setdefault(b, set()).add(w)
+    names = sorted({n for pair in votes for n in pair}, key=natural_key)
+    found = []
+    for a, b, c in itertools.combinations(names, 3):
+        for x, y, z in ((a, b, c), (a, c, b)):
+            if y in beats.get(x, ()) and z in beats.get(y, ()) and x in beats.get(z, ()):
+                found.append((x, y, z))
+    return tuple(found)
+
+
+def alpha_range(phase: dict, alpha1: float, alpha2: float) -> dict:
+    """Where the study's structure holds on the phase-map grid, around (alpha1, alpha2).
+
+    Returns
+    -------
+    dict
+        ``alpha1`` = (low, high): the α1 grid values, at the α2 grid value nearest ``alpha2``,
+        of the run of grid points containing the nearest one that learn the same structure;
+        ``alpha2`` likewise at α1; ``share``: the fraction of the whole grid with that structure.
+        Ranges are None when the nearest grid point learns another structure.
+    """
+    a1, a2, codes = phase["alpha1"], phase["alpha2"], phase["codes"]
+    i, j = int(np.argmin(np.abs(a1 - alpha1))), int(np.argmin(np.abs(a2 - alpha2)))
+    label = phase["label"]
+    code = phase["labels"].index(label) if label in phase["labels"] else -1
+    mask = codes == code
+
+    def run(line, k, grid):
+        if not line[k]:
+            return None
+        lo, hi = k, k
+        while lo > 0 and line[lo - 1]:
+            lo -= 1
+        while hi < len(line) - 1 and line[hi + 1]:
+            hi += 1
+        return (float(grid[lo]), float(grid[hi]))
+
+    return {"alpha1": run(mask[:, j], i, a1), "alpha2": run(mask[i], j, a2), "share": float(mask.mean())}
+
+
+def _reach_row(name, path, reach, margin):
+    trajectory = reach.trajectory
+    code = pattern_to_string(encode(trajectory, name=name))
+    smallest = float(np.min(np.abs(encoding_margins(trajectory, name=name))))
+    warnings = []
+    if smallest < margin:
+        warnings.append(f"margin {smallest * 1000:.1f} mm < {margin * 1000:g} mm: a bit may flip")
+    if reach.skipped_frames:
+        warnings.append(f"{reach.skipped_frames} untracked frames skipped")
+    return {"name": name, "file": path.name, "code": code, "margin_mm": smallest * 1000.0,
+            "start_s": reach.segment.start_time, "end_s": reach.segment.end_time,
+            "duration_s": reach.segment.end_time - reach.segment.start_time, "warnings": "; ".join(warnings)}
+
+
+def _progress(total: int, enabled: bool):
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, disable=not enabled, desc="study", unit="step", leave=False)
+
+
+def run_study(folder, out=None, alpha1=None, alpha2=None, judge: str | None = None,
+              progress: bool = True, figures: bool = True) -> StudyResult:
+    """Run the paper's study on a study folder and write every result to ``out``.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        The study folder (``study.toml``, ``recordings/``, ``judgments/``; see
+        :mod:`cpnet_lab.study.folder`).  Nothing in it is modified.
+    out : str or pathlib.Path, optional
+        Output folder, default ``folder/results``.  It may hold only files an earlier run wrote
+        (listed in its manifest, unchanged); anything else is refused.
+    alpha1, alpha2 : float, optional
+        Thresholds of Alg. 2 in [0, 1]; default ``study.toml``'s, else the project's
+        (:data:`cpnet_lab.reproduction.dataset.ALPHA1`, ``ALPHA2``).
+    judge : str, optional
+        Use only this judge's judgments (the stem of their CSV); default all judges pooled
+        (:func:`pool_judgments`).
+    progress : bool, optional
+        Show a tqdm progress bar (stderr).
+    figures : bool, optional
+        Draw and write the figures (most of the run time); without them ``report.md`` has no images.
+
+    Returns
+    -------
+    StudyResult
+
+    Raises
+    ------
+    InputError
+        A bad folder, option, ``study.toml``, output folder or judge (the message names it).
+    DataFileError
+        A judgments file that names an unknown reach or compares a reach with itself.
+    RecordingError
+        A recording that fails the §2.3 chain (the message names the file).
+
+    Examples
+    --------
+    >>> run_study("no/such/study", progress=False)
+    Traceback (most recent call last):
+    ...
+    cpnet_lab.errors.InputError: no/such/study: study folder not found
+    """
+    from cpnet_lab.study import output
+
+    if isinstance(folder, bool) or not isinstance(folder, (str, Path)):
+        raise InputError(f"folder must be a path to a study folder, got {folder!r}")
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise InputError(f"{folder}: study folder not found")
+    for name, value in (("progress", progress), ("figures", figures)):
+        if not isinstance(value, bool):
+            raise InputError(f"{name} must be True or False, got {value!r}")
+    config = study_folder.read_config(folder)
+    alpha1 = config.alpha1 if alpha1 is None else study_folder.check_alpha("alpha1", alpha1)
+    alpha2 = config.alpha2 if alpha2 is None else study_folder.check_alpha("alpha2", alpha2)
+    out = output.check_out(folder, out)
+    files = study_folder.list_recordings(folder)
+    judges = study_folder.read_judges(folder, files, judge)
+    bar = _progress(len(files) + 4, progress)
+    try:
+        reaches, rows = {}, []
+        for name, path in files.items():
+            bar.set_postfix_str(path.name)
+            try:
+                reach = process_recording(path, **study_folder.reader_options(path, config))
+            except RecordingError as exc:
+                raise RecordingError(f"{exc}" if str(path) in str(exc) else f"{path}: {exc}") from exc
+            reaches[name] = reach
+            rows.append(_reach_row(name, path, reach, DEFAULT_MARGIN))
+            bar.update()
+        result = _learn_and_plan(folder, config, reaches, rows, judges, alpha1, alpha2, bar)
+        result.out = out
+        result.files = output.write_study(result, out, bar, figures=figures)
+    finally:
+        bar.close()
+    return result
+
+
+def _learn_and_plan(folder, config, reaches, rows, judges, alpha1, alpha2, bar) -> StudyResult:
+    import pandas as pd
+
+    encodings = pd.DataFrame(rows, columns=["name", "file", "code", "margin_mm", "start_s", "end_s",
+                                            "duration_s", "warnings"])
+    codes = dict(zip(encodings["name"], encodings["code"]))
+    judgments = pd.DataFrame(
+        [{"judge": who, "row": k, "better": b, "worse": w, "better_code": codes[b], "worse_code": codes[w]}
+         for who, pairs in judges.items() for k, (b, w) in enumerate(pairs, start=1)],
+        columns=["judge", "row", "better", "worse", "better_code", "worse_code"])
+    pairs, labels, notes = pool_judgments(judges, codes)
+    if len(pairs) < 2:
+        raise InputError(f"{folder}: the judgments give {len(pairs)} comparison{'s' if len(pairs) != 1 else ''} "
+                         f"of different codes ({'; '.join(notes) or 'too few judgments'}); the learner needs at "
+                         "least two")
+    database = PreferenceDatabase([b for b, _ in pairs], [w for _, w in pairs], labels=labels)
+    bar.set_postfix_str("learning")
+    net = learn_cpnet(database, alpha1, alpha2)
+    learned = net.diagnostics
+    optimum = learned.optimum_string
+    grid = PHASE_GRID
+    phase_codes, phase_labels = alpha_phase_map(database, grid, grid)
+    phase = {"alpha1": grid, "alpha2": grid, "codes": phase_codes, "labels": phase_labels,
+             "label": learned.structure.label()}
+    bar.update()
+    decoding = trajectory = kr210 = human = None
+    if "?" in optimum:
+        notes.append(f"the optimum {optimum} leaves bits undetermined, so no reach is decoded or replayed")
+        bar.update(2)
+    else:
+        bar.set_postfix_str("decoding")
+        array = np.array([r.trajectory for r in reaches.values()])
+        median = float(np.median(encodings["duration_s"]))
+        duration = max(round(median * DEFAULT_RATE), 2) / DEFAULT_RATE
+        decoding = decode_minimum_jerk(optimum, array[:, -1].mean(axis=0), duration, rate=DEFAULT_RATE)
+        trajectory = decoding.path
+        bar.update()
+        bar.set_postfix_str("replaying")
+        kr210 = replay(map_to_robot(trajectory), solver=solve_ik_kr210)
+        human = replay(trajectory)
+        bar.update()
+    return StudyResult(folder=folder, config=config, reaches=reaches, encodings=encodings, judgments=judgments,
+                       database=database, cpnet=net, table2=table2(learned), optimum=optimum,
+                       contradictions=_contradictions(judges), intransitive=intransitive_triples(judges),
+                       notes=tuple(notes), decoding=decoding, trajectory=trajectory, kr210=kr210, human_arm=human,
+                       phase=phase, alpha_range=alpha_range(phase, alpha1, alpha2), alpha1=alpha1, alpha2=alpha2)
+
+
+ERRATA = (
+    Erratum(
+        key="study-pooling",
+        where="§4 (one subject's pairwise judgments of ten reaches)",
+        kind="reconstruction",
+        paper="One subject judges each pair of trajectories once; several judges, repeated or "
+              "contradictory judgments and reaches sharing a code do not occur.",
+        ours="run_study pools every judge's judgments of reaches into comparisons of codes: each pair of "
+             "codes takes the direction most judgments give, a pair judged as often each way gives no "
+             "comparison, and a judgment of two reaches with one code is left out (each is reported). "
+             "Reach pairs judged both ways are reported as contradictions, majority cycles a ≻ b ≻ c ≻ a "
+             "as intransitive triples. The decoded reach goes to the mean target of the recordings over "
+             "their median duration (rounded to 1 ms).",
+        why="The learner's database holds one comparison per pair of outcomes; a majority keeps what most "
+            "judgments say instead of letting the last one win, and the mean target and median duration "
+            "are the study's own typical reach.",
+    ),
+)
