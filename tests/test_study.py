@@ -203,3 +203,18 @@ def test_intransitive_triples_use_the_majority_of_each_pair():
     judges = {"x": [("A", "B"), ("B", "C"), ("C", "A")], "y": [("A", "C"), ("A", "C")]}
     assert intransitive_triples(judges) == ()
     assert intransitive_triples({"x": judges["x"]}) == (("A", "B", "C"),)
+
+
+def test_an_undetermined_optimum_is_reported_and_nothing_is_decoded(tmp_path):
+    folder = tmp_path / "small"
+    (folder / "recordings").mkdir(parents=True)
+    (folder / "judgments").mkdir()
+    for k in (1, 2, 3, 4):
+        shutil.copy(paths.raw_dir() / f"learn10_T{k}.json", folder / "recordings" / f"T{k}.json")
+    (folder / "judgments" / "ann.csv").write_text("better,worse\nT4,T1\nT1,T3\nT1,T2\nT4,T2\nT4,T3\nT2,T3\n")
+    result = run_study(folder, progress=False, figures=False)
+    assert "?" in result.optimum
+    assert result.decoding is None and result.trajectory is None and result.replays == {}
+    names = {p.name for p in result.files}
+    assert "optimal_trajectory.csv" not in names and "optimum.txt" in names
+    assert "No reach is decoded" in (result.out / "report.md").read_text()

@@ -246,6 +246,16 @@ def read_judges(folder, names, judge: str | None = None) -> dict:
     DataFileError
         A file without the ``better,worse`` header, a name that is not a reach, a reach judged
         against itself (:func:`~cpnet_lab.reproduction.sources.read_judgments`).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     (pathlib.Path(tmp) / "judgments").mkdir()
+    ...     _ = (pathlib.Path(tmp) / "judgments" / "ann.csv").write_text("better,worse\\nA,B\\nB,A\\n")
+    ...     _ = (pathlib.Path(tmp) / "judgments" / "bo.csv").write_text("better,worse,seconds\\nB,C,4.5\\n")
+    ...     read_judges(tmp, ["A", "B", "C"]), read_judges(tmp, ["A", "B", "C"], judge="bo")
+    ({'ann': [('A', 'B'), ('B', 'A')], 'bo': [('B', 'C')]}, {'bo': [('B', 'C')]})
     """
     directory = Path(folder) / JUDGMENTS_DIR
     if not directory.is_dir():
@@ -263,7 +273,13 @@ def read_judges(folder, names, judge: str | None = None) -> dict:
 
 def reader_options(path: Path, config: StudyConfig) -> dict:
     """Keywords of :func:`cpnet_lab.load_trajectory` for one recording: the ``[preprocessing]``
-    options, plus ``marker``, ``up`` and ``forward`` for the marker formats (C3D, TRC)."""
+    options, plus ``marker``, ``up`` and ``forward`` for the marker formats (C3D, TRC).
+
+    Examples
+    --------
+    >>> reader_options(Path("T1.json"), StudyConfig(marker="RWRA", preprocessing={"radius": 2}))
+    {'radius': 2}
+    """
     options = dict(config.preprocessing)
     if path.suffix.lower() in MARKER_EXTENSIONS:
         if config.marker is not None:

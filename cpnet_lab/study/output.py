@@ -47,6 +47,14 @@ def read_manifest(out: Path) -> dict:
     ------
     InputError
         A manifest line that is not ``<64 hex digits>  <path>``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     _ = (Path(tmp) / MANIFEST).write_text("0" * 64 + "  report.md\\n")
+    ...     read_manifest(tmp)
+    {'report.md': '0000000000000000000000000000000000000000000000000000000000000000'}
     """
     path = Path(out) / MANIFEST
     if not path.is_file():
