@@ -7,9 +7,10 @@ What it writes (deterministic: no random draw but the seeded judge, no date in a
 
 * ``recordings/`` — eleven reaches in five formats:
 
-  - ``T1``–``T6.json``: the SYNTHETIC Azure Kinect recordings ``data/raw/learn10_T1``–``T6.json``, copied;
-  - ``T7.csv``: the tracked frames of ``learn10_T7.json`` as a plain ``t,x,y,z`` CSV (Kinect frame, m);
-  - ``T8.c3d``, ``T9.c3d``: the wrists of ``learn10_T8`` / ``T9`` in a motion-capture lab frame
+  - ``T1``, ``T2``, ``T4``, ``T6``, ``T7``, ``T8.json``: the SYNTHETIC Azure Kinect recordings
+    ``data/raw/learn10_T*.json``, copied;
+  - ``T3.csv``: the tracked frames of ``learn10_T3.json`` as a plain ``t,x,y,z`` CSV (Kinect frame, m);
+  - ``T5.c3d``, ``T9.c3d``: the wrists of ``learn10_T5`` / ``T9`` in a motion-capture lab frame
     (z up, the subject facing −x), 30 Hz, written by ``cpnet_lab.recordings.readers.write_c3d``
     as marker ``synthetic:WRIST``;
   - ``T10.trc``: ``learn10_T10`` the same way, as OpenSim TRC (``write_trc``);
@@ -55,8 +56,10 @@ SEED = 2026
 UP, FORWARD = "+z", "-x"
 MARKER = "synthetic:WRIST"
 #: name -> (data/raw recording, format written)
-PLAN = {**{f"T{k}": (f"learn10_T{k}.json", "json") for k in range(1, 7)},
-        "T7": ("learn10_T7.json", "csv"), "T8": ("learn10_T8.json", "c3d"), "T9": ("learn10_T9.json", "c3d"),
+#: The motion-capture files get reaches made of one movement from rest (their segmentation takes the
+#: first movement, see cpnet_lab.recordings.segmentation); the Kinect formats take the whole span.
+PLAN = {**{f"T{k}": (f"learn10_T{k}.json", "json") for k in (1, 2, 4, 6, 7, 8)},
+        "T3": ("learn10_T3.json", "csv"), "T5": ("learn10_T5.json", "c3d"), "T9": ("learn10_T9.json", "c3d"),
         "T10": ("learn10_T10.json", "trc")}
 REAL = ("pyomeca", "markers.csv")
 

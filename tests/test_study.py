@@ -218,3 +218,32 @@ def test_an_undetermined_optimum_is_reported_and_nothing_is_decoded(tmp_path):
     names = {p.name for p in result.files}
     assert "optimal_trajectory.csv" not in names and "optimum.txt" in names
     assert "No reach is decoded" in (result.out / "report.md").read_text()
+
+
+def test_the_example_study_runs_in_five_formats_with_one_synthetic_judge(tmp_path):
+    from cpnet_lab.recordings.readers import detect_format
+    from cpnet_lab.reproduction import load_data
+
+    folder = paths.project_root() / "examples" / "study"
+    formats = {detect_format(p) for p in (folder / "recordings").iterdir()}
+    assert formats == {"azure_json", "xyz_csv", "c3d", "trc", "vicon_csv"}
+    judges = list((folder / "judgments").glob("*.csv"))
+    assert [p.stem for p in judges] == ["synthetic_subject"]
+    rows = list(csv.DictReader(judges[0].open()))
+    assert len(rows) == 55 and all(r["judge"].startswith("synthetic subject") for r in rows)
+    assert "The judge is synthetic" in (folder / "README.md").read_text()
+    result = run_study(folder, out=tmp_path / "out", progress=False, figures=False)
+    codes = dict(zip(result.encodings["name"], result.encodings["code"]))
+    assert {k: v for k, v in codes.items() if k != "vicon_trial"} == load_data("raw").outcomes
+    assert result.reaches["vicon_trial"].segment.describe().startswith("first movement of 3")
+    assert "?" not in result.optimum and result.trajectory is not None
+
+
+def test_the_example_study_is_what_its_script_writes():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("make_example_study",
+                                                  paths.project_root() / "scripts" / "make_example_study.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    assert script.main(["--check"]) == 0

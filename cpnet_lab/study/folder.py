@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from cpnet_lab.errors import InputError
+from cpnet_lab.recordings import mocap, readers
 from cpnet_lab.reproduction import dataset
 from cpnet_lab.reproduction.sources import read_judgments
 
@@ -38,11 +39,10 @@ RECORDINGS_DIR = "recordings"
 JUDGMENTS_DIR = "judgments"
 #: The keys ``study.toml`` may hold.
 CONFIG_KEYS = ("marker", "up", "forward", "alpha1", "alpha2", "preprocessing")
-#: Extensions of the Kinect-style formats (wrist joint chosen by the reader, camera axes).
+#: Extensions of the Kinect formats and the Vicon Nexus CSV (told apart by their first line).
 KINECT_EXTENSIONS = (".json", ".csv")
-#: Extensions of the marker formats (``marker``, ``up`` and ``forward`` apply).
+#: Extensions of the other motion-capture formats (C3D, OpenSim TRC).
 MARKER_EXTENSIONS = (".c3d", ".trc")
-_AXIS = re.compile(r"^[+-][xyz]$")
 
 
 @dataclass(frozen=True)
@@ -52,7 +52,8 @@ class StudyConfig:
     Attributes
     ----------
     marker : str or None
-        Wrist marker of C3D / TRC / Vicon files (None: the reader's default).
+        Wrist marker of C3D / TRC / Vicon files (None: the reader's default, the one label
+        ending in ``WRIST``).
     up, forward : str
         Lab axes as signed axis names (``"+z"``, ``"-y"``, ...), defaults ``"+z"``, ``"+x"``.
     alpha1, alpha2 : float
@@ -113,7 +114,8 @@ def read_config(folder) -> StudyConfig:
     ------
     InputError
         A file that is not TOML, an unknown key (the message lists the allowed ones), a value of
-        the wrong type, an axis that is not ``+x``/``-y``/..., ``up`` and ``forward`` on one axis,
+        the wrong type, an axis that is not ``+x``/``-y``/... (:func:`cpnet_lab.recordings.mocap.parse_axis`),
+        ``up`` and ``forward`` on one axis,
         an alpha outside [0, 1] or an unknown ``[preprocessing]`` key.
 
     Examples
@@ -140,14 +142,12 @@ def read_config(folder) -> StudyConfig:
     marker = data.get("marker")
     if marker is not None and (not isinstance(marker, str) or not marker.strip()):
         raise InputError(f"{where}marker must be a marker name (a non-empty string), got {marker!r}")
-    axes = {}
-    for key, default in (("up", "+z"), ("forward", "+x")):
-        value = data.get(key, default)
-        if not isinstance(value, str) or not _AXIS.match(value):
-            raise InputError(f"{where}{key} must be a signed axis name such as '+z' or '-x', got {value!r}")
-        axes[key] = value
-    if axes["up"][1] == axes["forward"][1]:
-        raise InputError(f"{where}up = {axes['up']!r} and forward = {axes['forward']!r} are on the same axis")
+    axes = {key: data.get(key, default) for key, default in (("up", mocap.DEFAULT_UP),
+                                                              ("forward", mocap.DEFAULT_FORWARD))}
+    try:
+        mocap.kinect_from_lab(axes["up"], axes["forward"])
+    except InputError as exc:
+        raise InputError(f"{where}{exc}") from None
     alphas = {k: check_alpha(k, data[k], where) for k in ("alpha1", "alpha2") if k in data}
     pre = data.get("preprocessing", {})
     if not isinstance(pre, dict):
@@ -160,18 +160,6 @@ def read_config(folder) -> StudyConfig:
     return StudyConfig(marker=marker, up=axes["up"], forward=axes["forward"],
                        alpha1=alphas.get("alpha1", dataset.ALPHA1), alpha2=alphas.get("alpha2", dataset.ALPHA2),
                        preprocessing=dict(pre), source=str(path))
-
-
-def _supported_extensions() -> tuple:
-    from cpnet_lab.recordings import readers
-
-    marker = tuple(e for e in MARKER_EXTENSIONS if _reads_marker_formats(readers))
-    return KINECT_EXTENSIONS + marker
-
-
-def _reads_marker_formats(readers) -> bool:
-    """Whether the installed readers take C3D / TRC files (``marker=`` keyword)."""
-    return any(key in getattr(readers, "FORMATS", {}) for key in ("c3d", "trc"))
 
 
 def list_recordings(folder) -> dict:
@@ -197,7 +185,7 @@ def list_recordings(folder) -> dict:
     directory = Path(folder) / RECORDINGS_DIR
     if not directory.is_dir():
         raise InputError(f"{directory}: no recordings folder (one file per reach, the name is the file stem)")
-    supported = _supported_extensions()
+    supported = KINECT_EXTENSIONS + MARKER_EXTENSIONS
     found: dict[str, Path] = {}
     for path in sorted(directory.iterdir()):
         if path.name.startswith(".") or path.is_dir():
@@ -273,7 +261,9 @@ def read_judges(folder, names, judge: str | None = None) -> dict:
 
 def reader_options(path: Path, config: StudyConfig) -> dict:
     """Keywords of :func:`cpnet_lab.load_trajectory` for one recording: the ``[preprocessing]``
-    options, plus ``marker``, ``up`` and ``forward`` for the marker formats (C3D, TRC).
+    options, plus ``marker``, ``up`` and ``forward`` for the motion-capture formats (C3D, TRC,
+    Vicon Nexus CSV: :data:`cpnet_lab.recordings.readers.MOCAP_FORMATS`, told by
+    :func:`~cpnet_lab.recordings.readers.detect_format`).
 
     Examples
     --------
@@ -281,7 +271,7 @@ def reader_options(path: Path, config: StudyConfig) -> dict:
     {'radius': 2}
     """
     options = dict(config.preprocessing)
-    if path.suffix.lower() in MARKER_EXTENSIONS:
+    if readers.detect_format(path) in readers.MOCAP_FORMATS:
         if config.marker is not None:
             options["marker"] = config.marker
         options["up"] = config.up
