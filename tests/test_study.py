@@ -205,14 +205,16 @@ def test_intransitive_triples_use_the_majority_of_each_pair():
     assert intransitive_triples({"x": judges["x"]}) == (("A", "B", "C"),)
 
 
-def test_an_undetermined_optimum_is_reported_and_nothing_is_decoded(tmp_path):
+def test_a_contradiction_and_an_undetermined_optimum_are_reported_and_nothing_is_decoded(tmp_path):
     folder = tmp_path / "small"
     (folder / "recordings").mkdir(parents=True)
     (folder / "judgments").mkdir()
     for k in (1, 2, 3, 4):
         shutil.copy(paths.raw_dir() / f"learn10_T{k}.json", folder / "recordings" / f"T{k}.json")
-    (folder / "judgments" / "ann.csv").write_text("better,worse\nT4,T1\nT1,T3\nT1,T2\nT4,T2\nT4,T3\nT2,T3\n")
+    (folder / "judgments" / "ann.csv").write_text("better,worse\nT4,T1\nT1,T3\nT1,T2\nT4,T2\nT4,T3\nT2,T3\nT1,T4\n")
     result = run_study(folder, progress=False, figures=False)
+    assert result.contradictions == (("T1", "T4"),)          # one judge, the same pair both ways: kept
+    assert len(result.judgments) == 7 and len(result.database) == 5
     assert "?" in result.optimum
     assert result.decoding is None and result.trajectory is None and result.replays == {}
     names = {p.name for p in result.files}
