@@ -175,14 +175,17 @@ def test_rerun_by_the_command_is_byte_identical_and_inputs_are_untouched(study_f
     assert after == inputs_before
 
 
-def test_a_rerun_into_its_own_output_is_accepted(pooled_run, study_folder):
+def test_a_rerun_replaces_its_own_files_and_drops_its_stale_ones(pooled_run, study_folder):
     out = pooled_run.out
     listed = (out / MANIFEST).read_text()
-    keep = out / "kr210_joint_trajectory.csv"
-    assert keep.is_file() and "kr210_joint_trajectory.csv" in listed
+    assert "kr210_joint_trajectory.csv" in listed
+    stale = out / "figures" / "old_figure.png"          # as if an earlier run had drawn it
+    stale.parent.mkdir(exist_ok=True)
+    stale.write_bytes(b"png")
+    (out / MANIFEST).write_text(listed + f"{hashlib.sha256(b'png').hexdigest()}  figures/old_figure.png\n")
     again = run_study(study_folder, out=out, progress=False, figures=False)
     assert {p.name for p in again.files} == {p.name for p in pooled_run.files}
-    assert (out / MANIFEST).read_text() == listed
+    assert (out / MANIFEST).read_text() == listed and not stale.exists()
 
 
 def test_command_errors_exit_two_with_a_message(tmp_path, capsys):
