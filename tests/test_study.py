@@ -188,9 +188,11 @@ def test_a_rerun_replaces_its_own_files_and_drops_its_stale_ones(pooled_run, stu
     assert (out / MANIFEST).read_text() == listed and not stale.exists()
 
 
-def test_command_errors_exit_two_with_a_message(tmp_path, capsys):
+def test_command_errors_exit_two_with_a_message(tmp_path, study_folder, capsys):
     assert main(["study", str(tmp_path / "missing"), "--no-progress"]) == 2
     assert capsys.readouterr().err.startswith("error: ")
+    assert main(["study", str(study_folder), "--alpha1", "2", "--no-progress"]) == 2
+    assert "alpha1 must be a number in [0, 1], got 2.0" in capsys.readouterr().err
 
 
 def test_pool_judgments_takes_the_majority_and_drops_ties():
@@ -215,7 +217,9 @@ def test_a_contradiction_and_an_undetermined_optimum_are_reported_and_nothing_is
     for k in (1, 2, 3, 4):
         shutil.copy(paths.raw_dir() / f"learn10_T{k}.json", folder / "recordings" / f"T{k}.json")
     (folder / "judgments" / "ann.csv").write_text("better,worse\nT4,T1\nT1,T3\nT1,T2\nT4,T2\nT4,T3\nT2,T3\nT1,T4\n")
-    result = run_study(folder, progress=False, figures=False)
+    (folder / "study.toml").write_text("alpha1 = 0.1\nalpha2 = 0.5\n")
+    result = run_study(folder, progress=False, figures=False, alpha2=0.8)       # the argument wins
+    assert (result.alpha1, result.alpha2) == (0.1, 0.8)
     assert result.contradictions == (("T1", "T4"),)          # one judge, the same pair both ways: kept
     assert len(result.judgments) == 7 and len(result.database) == 5
     assert "?" in result.optimum
