@@ -1,0 +1,513 @@
+"""Judging a study's reaches in pairs: the pair schedule and the durable judgments file.
+
+The paper's protocol has the subject compare the reaches two at a time ("the subject scores
+the comfort of each track"); this module is the computing half of doing that with a lab's own
+subject.  :func:`make_schedule` lists the pairs to show, in an order and with left/right sides
+drawn from a seed (one per judge, :func:`judge_seed`), and :class:`JudgmentsFile` keeps
+``judgments/<judge>.csv`` of a study folder so that no judgment is lost:
+
+* every judgment is one appended line, flushed and ``os.fsync``-ed before the call returns
+  (the file itself is created atomically, header and first line together, and its directory
+  fsync-ed), so a killed process loses at most the pair that was on screen;
+* reopening resumes at the first pair not yet judged; every line is checked against the
+  schedule (trial index, pair, sides, seed, schedule fingerprint), so nothing is judged twice
+  and a file from another schedule is refused;
+* a torn last line (no final newline: the write of the pair on screen was interrupted) is
+  not a judgment; it is dropped on opening, the file rewritten atomically without it, and
+  :attr:`JudgmentsFile.dropped` says what was dropped;
+* :meth:`JudgmentsFile.undo` removes the last judgment by an atomic rewrite (temporary file,
+  fsync, ``os.replace``, directory fsync).
+
+Up to ``all_pairs_limit`` reaches (12) every pair is judged; above it a cyclic design asks
+for ``per_reach`` comparisons of every reach (default ``all_pairs_limit - 1``, as many as in
+the largest full design), see :func:`design_pairs`.  No ipywidgets or matplotlib here: the
+widget is :mod:`cpnet_lab.study.widgets`.
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import io
+import json
+import os
+import re
+import tempfile
+from dataclasses import dataclass
+from datetime import datetime, timezone
+from pathlib import Path
+
+from cpnet_lab.errata import Erratum
+from cpnet_lab.errors import DataFileError, InputError
+from cpnet_lab.rng import make_rng
+
+__all__ = ["ALL_PAIRS_LIMIT", "COLUMNS", "Trial", "Schedule", "JudgmentsFile", "judge_seed", "design_pairs",
+           "judgments_asked", "make_schedule", "reach_names", "ERRATA"]
+
+#: Largest number of reaches for which every pair is judged.
+ALL_PAIRS_LIMIT = 12
+#: Columns of a judgments file written by :class:`JudgmentsFile`, in order.
+COLUMNS = ("better", "worse", "trial", "left", "right", "chosen", "seed", "schedule", "time")
+_SIDES = ("left", "right")
+_JUDGE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
+
+
+def _count(value, name: str, minimum: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+        raise InputError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    return value
+
+
+def judge_seed(judge: str) -> int:
+    """The seed of a judge's schedule, derived from the name (SHA-256, first 32 bits).
+
+    Examples
+    --------
+    >>> judge_seed("anna") == judge_seed("anna") != judge_seed("bert")
+    True
+    >>> 0 <= judge_seed("anna") < 2 ** 32
+    True
+    """
+    _check_judge(judge)
+    return int.from_bytes(hashlib.sha256(judge.encode("utf-8")).digest()[:4], "big")
+
+
+def _check_judge(judge) -> str:
+    if not isinstance(judge, str) or not _JUDGE.match(judge):
+        raise InputError(f"judge must be a name of letters, digits, '_', '.' or '-' (at most 64, starting "
+                         f"with a letter or digit): it names the file judgments/<judge>.csv; got {judge!r}")
+    return judge
+
+
+def _per_reach(n: int, all_pairs_limit: int, per_reach) -> int | None:
+    """Comparisons per reach of the cyclic design, or None when every pair is judged."""
+    _count(n, "number of reaches", 2)
+    _count(all_pairs_limit, "all_pairs_limit", 2)
+    if n <= all_pairs_limit:
+        return None
+    k = all_pairs_limit - 1 if per_reach is None else _count(per_reach, "per_reach", 2)
+    if k >= n - 1:
+        return None
+    return k
+
+
+def design_pairs(n: int, per_reach: int | None = None) -> list[tuple[int, int]]:
+    """The pairs (i, j), i < j, of reach positions 0..n-1 to compare.
+
+    Parameters
+    ----------
+    n : int
+        Number of reaches, >= 2.
+    per_reach : int or None, optional
+        None: every pair, n(n-1)/2.  Otherwise ``k`` (2 <= k < n - 1) comparisons per reach,
+        a cyclic design: reach ``i`` meets ``i ± 1, ..., i ± k//2`` (mod n); for odd ``k`` also
+        ``i + n/2`` (n even) or, n odd, one of a near-perfect matching along offset (n-1)/2,
+        so one reach has k - 1.  Every reach appears k times (±1) and the comparison graph
+        holds the cycle 0, 1, ..., n-1, so it is connected.
+
+    Returns
+    -------
+    list of (int, int)
+        Sorted pairs, each once.
+
+    Examples
+    --------
+    >>> len(design_pairs(10))
+    45
+    >>> pairs = design_pairs(7, 3)
+    >>> sorted(sum(p in pair for pair in pairs) for p in range(7))
+    [2, 3, 3, 3, 3, 3, 3]
+    """
+    _count(n, "number of reaches", 2)
+    if per_reach is None or per_reach >= n - 1:
+        return [(i, j) for i in range(n) for j in range(i + 1, n)]
+    k = _count(per_reach, "per_reach", 2)
+    edges = {tuple(sorted((i, (i + d) % n))) for d in range(1, k // 2 + 1) for i in range(n)}
+    if k % 2:
+        if n % 2 == 0:
+            edges |= {(i, i + n // 2) for i in range(n // 2)}
+        else:
+            step = (n - 1) // 2                     # coprime to n: the offset-step edges form one cycle
+            walk = [(s * step) % n for s in range(n)]
+            edges |= {tuple(sorted((walk[s], walk[s + 1]))) for s in range(0, n - 1, 2)}
+    pairs = sorted(edges)
+    _check_connected(n, pairs)
+    return pairs
+
+
+def _check_connected(n: int, pairs) -> None:
+    import networkx as nx
+
+    graph = nx.Graph()
+    graph.add_nodes_from(range(n))
+    graph.add_edges_from(pairs)
+    if not nx.is_connected(graph):
+        raise InputError(f"the comparison graph of {n} reaches is not connected")
+
+
+def judgments_asked(n: int, all_pairs_limit: int = ALL_PAIRS_LIMIT, per_reach: int | None = None) -> int:
+    """How many judgments a study of ``n`` reaches asks of each judge.
+
+    Examples
+    --------
+    >>> judgments_asked(10), judgments_asked(12), judgments_asked(13), judgments_asked(20, per_reach=6)
+    (45, 66, 71, 60)
+    """
+    return len(design_pairs(n, _per_reach(n, all_pairs_limit, per_reach)))
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One pair to judge: its index in the schedule and the reaches shown left and right."""
+
+    index: int
+    left: str
+    right: str
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """The pairs a judge sees, in order, with their sides.
+
+    Attributes
+    ----------
+    reaches : tuple of str
+        The study's reach names, sorted.
+    seed : int
+        The seed that drew the order, the sides and (cyclic design) who meets whom.
+    per_reach : int or None
+        Comparisons per reach of the cyclic design, None when every pair is judged.
+    trials : tuple of Trial
+    fingerprint : str
+        12 hex digits identifying reaches, design and seed; written on every line of the file.
+    """
+
+    reaches: tuple
+    seed: int
+    per_reach: int | None
+    trials: tuple
+    fingerprint: str
+
+    @property
+    def design(self) -> str:
+        """The design in words, e.g. 'all 45 pairs of 10 reaches'."""
+        n, m = len(self.reaches), len(self.trials)
+        if self.per_reach is None:
+            return f"all {m} pairs of {n} reaches"
+        return f"{m} pairs of {n} reaches, a cyclic design with {self.per_reach} comparisons per reach (±1)"
+
+    def __len__(self) -> int:
+        return len(self.trials)
+
+
+def make_schedule(reaches, seed: int, *, all_pairs_limit: int = ALL_PAIRS_LIMIT,
+                  per_reach: int | None = None) -> Schedule:
+    """The judging schedule of ``reaches`` for one seed.
+
+    The generator (:func:`cpnet_lab.rng.make_rng`) first places the reaches on the cycle of
+    :func:`design_pairs` (only for the cyclic design), then shuffles the pairs, then puts each
+    pair's first or second reach on the left with probability 1/2.  The same reaches and seed
+    give the same schedule.
+
+    Parameters
+    ----------
+    reaches : sequence of str
+        Distinct reach names (order does not matter: they are sorted).
+    seed : int
+        Non-negative; :func:`judge_seed` gives a judge's.
+    all_pairs_limit, per_reach : int, optional
+        See :func:`judgments_asked`.
+
+    Examples
+    --------
+    >>> schedule = make_schedule(["T1", "T2", "T3"], seed=7)
+    >>> len(schedule), schedule.design
+    (3, 'all 3 pairs of 3 reaches')
+    >>> schedule == make_schedule(["T3", "T2", "T1"], seed=7)
+    True
+    """
+    names = list(reaches) if not isinstance(reaches, str) else [reaches]
+    if not all(isinstance(r, str) and r for r in names):
+        raise InputError(f"reach names must be non-empty strings, got {names!r}")
+    if len(set(names)) != len(names):
+        raise InputError(f"reach names must be distinct, got {sorted(names)}")
+    names = sorted(names)
+    seed = _count(seed, "seed", 0)
+    k = _per_reach(len(names), all_pairs_limit, per_reach)
+    rng = make_rng(seed)
+    placed = [names[i] for i in rng.permutation(len(names))] if k is not None else names
+    pairs = design_pairs(len(names), k)
+    order = rng.permutation(len(pairs))
+    flips = rng.integers(0, 2, size=len(pairs))
+    trials = []
+    for index, (p, flip) in enumerate(zip(order, flips)):
+        a, b = placed[pairs[p][0]], placed[pairs[p][1]]
+        left, right = (b, a) if flip else (a, b)
+        trials.append(Trial(index, left, right))
+    digest = hashlib.sha256(json.dumps({"reaches": names, "per_reach": k, "seed": seed}).encode()).hexdigest()
+    return Schedule(tuple(names), seed, k, tuple(trials), digest[:12])
+
+
+def reach_names(folder) -> list[str]:
+    """The reach names of a study folder: the stems of the files in ``recordings/``, sorted.
+
+    Hidden files (``.*``) are skipped.  Raises DataFileError when the folder has no
+    recordings or two files share a stem.
+    """
+    directory = Path(folder) / "recordings"
+    if not directory.is_dir():
+        raise DataFileError(f"{directory}: no recordings folder (a study folder holds recordings/ and judgments/)")
+    stems: dict[str, str] = {}
+    for path in sorted(directory.iterdir()):
+        if path.name.startswith(".") or not path.is_file():
+            continue
+        if path.stem in stems:
+            raise DataFileError(f"{directory}: {stems[path.stem]} and {path.name} give the same reach name "
+                                f"{path.stem!r}")
+        stems[path.stem] = path.name
+    if len(stems) < 2:
+        raise DataFileError(f"{directory}: {len(stems)} recording(s); judging needs at least 2 reaches")
+    return sorted(stems)
+
+
+def _fsync_directory(directory: Path) -> None:
+    fd = os.open(directory, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def _line(row: dict) -> str:
+    buffer = io.StringIO()
+    csv.writer(buffer, lineterminator="\n").writerow([row[c] for c in COLUMNS])
+    return buffer.getvalue()
+
+
+class JudgmentsFile:
+    """``judgments/<judge>.csv`` of a study folder, kept durable while a judge works through a schedule.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        The study folder (``recordings/``, ``judgments/``).
+    judge : str
+        Letters, digits, ``_ . -``: the file's stem.
+    seed : int or None, optional
+        The schedule's seed; None derives it from the judge's name (:func:`judge_seed`).
+    all_pairs_limit, per_reach : int, optional
+        The design, see :func:`judgments_asked`.
+
+    Attributes
+    ----------
+    path : pathlib.Path
+    schedule : Schedule
+    rows : list of dict
+        The judgments on disk, in order (values as strings).
+    dropped : str
+        The torn last line dropped on opening ('' when there was none).
+
+    Raises
+    ------
+    DataFileError
+        Naming the file: columns other than :data:`COLUMNS`, a line from another schedule
+        (other seed, reaches or design), a pair out of order or judged twice.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> (folder / "recordings").mkdir()
+    >>> for name in ("A", "B", "C"):
+    ...     _ = (folder / "recordings" / f"{name}.csv").write_text("t,x,y,z\\n")
+    >>> judgments = JudgmentsFile(folder, "anna", seed=1)
+    >>> judgments.progress
+    (0, 3)
+    >>> row = judgments.record("left")
+    >>> JudgmentsFile(folder, "anna", seed=1).progress
+    (1, 3)
+    """
+
+    def __init__(self, folder, judge: str, seed: int | None = None, *, all_pairs_limit: int = ALL_PAIRS_LIMIT,
+                 per_reach: int | None = None):
+        self.folder = Path(folder)
+        self.judge = _check_judge(judge)
+        self.seed = judge_seed(judge) if seed is None else _count(seed, "seed", 0)
+        self.schedule = make_schedule(reach_names(self.folder), self.seed, all_pairs_limit=all_pairs_limit,
+                                      per_reach=per_reach)
+        self.path = self.folder / "judgments" / f"{judge}.csv"
+        self.rows: list[dict] = []
+        self.dropped = ""
+        if self.path.exists():
+            self._load()
+
+    # -- reading -------------------------------------------------------------------------------
+    def _load(self) -> None:
+        try:
+            data = self.path.read_bytes()
+        except OSError as exc:
+            raise DataFileError(f"{self.path}: cannot be read ({exc})") from exc
+        try:
+            text = data.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise DataFileError(f"{self.path}: not UTF-8 text ({exc})") from exc
+        complete, _, torn = text.rpartition("\n")
+        if complete == "" and torn == "":
+            raise DataFileError(f"{self.path}: empty; a judgments file starts with the header "
+                                f"{','.join(COLUMNS)} (delete the empty file to start judging)")
+        lines = complete.split("\n") if complete else []
+        if not lines:
+            self.dropped = torn             # a header whose write was interrupted: nothing was judged
+            self._rewrite()
+            return
+        header = next(csv.reader([lines[0]]))
+        if tuple(header) != COLUMNS:
+            unknown = [c for c in header if c not in COLUMNS]
+            missing = [c for c in COLUMNS if c not in header]
+            raise DataFileError(
+                f"{self.path}: columns {','.join(header)} are not those the judging widget writes "
+                f"({','.join(COLUMNS)}): unknown {unknown}, missing {missing}. It resumes only its own files; "
+                f"run_study reads this file as it is; to judge anew choose another judge name")
+        for number, line in enumerate(lines[1:], start=2):
+            values = next(csv.reader([line]), [])
+            if len(values) != len(COLUMNS):
+                raise DataFileError(f"{self.path}, line {number}: {len(values)} fields, expected {len(COLUMNS)} "
+                                    f"({','.join(COLUMNS)})")
+            self._check_row(dict(zip(COLUMNS, values)), number)
+            self.rows.append(dict(zip(COLUMNS, values)))
+        if torn:
+            self.dropped = torn
+            self._rewrite()
+
+    def _check_row(self, row: dict, number: int) -> None:
+        where = f"{self.path}, line {number}"
+        if row["seed"] != str(self.seed) or row["schedule"] != self.schedule.fingerprint:
+            raise DataFileError(
+                f"{where}: from another schedule (seed {row['seed']}, schedule {row['schedule']}; this one is seed "
+                f"{self.seed}, schedule {self.schedule.fingerprint} of {self.schedule.design}: {self.folder}/recordings "
+                f"or the seed changed). Use the seed it was made with, or another judge name")
+        expected = len(self.rows)
+        if row["trial"] != str(expected):
+            raise DataFileError(f"{where}: trial {row['trial']!r}, expected {expected} (each pair once, in "
+                                f"schedule order)")
+        if expected >= len(self.schedule):
+            raise DataFileError(f"{where}: more lines than the {len(self.schedule)} pairs of the schedule")
+        trial = self.schedule.trials[expected]
+        if (row["left"], row["right"]) != (trial.left, trial.right):
+            raise DataFileError(f"{where}: pair {row['left']},{row['right']} is not trial {expected} of the "
+                                f"schedule ({trial.left},{trial.right})")
+        if row["chosen"] not in _SIDES:
+            raise DataFileError(f"{where}: chosen must be left or right, got {row['chosen']!r}")
+        better, worse = (trial.left, trial.right) if row["chosen"] == "left" else (trial.right, trial.left)
+        if (row["better"], row["worse"]) != (better, worse):
+            raise DataFileError(f"{where}: better,worse {row['better']},{row['worse']} disagree with chosen="
+                                f"{row['chosen']} of {trial.left} | {trial.right}")
+
+    # -- state ---------------------------------------------------------------------------------
+    @property
+    def progress(self) -> tuple[int, int]:
+        """(judged, asked)."""
+        return len(self.rows), len(self.schedule)
+
+    @property
+    def done(self) -> bool:
+        return len(self.rows) == len(self.schedule)
+
+    @property
+    def next_trial(self) -> Trial | None:
+        """The first pair not yet judged (None when all are)."""
+        return None if self.done else self.schedule.trials[len(self.rows)]
+
+    def pairs(self) -> list[tuple[str, str]]:
+        """The judgments as (better, worse) names."""
+        return [(r["better"], r["worse"]) for r in self.rows]
+
+    # -- writing -------------------------------------------------------------------------------
+    def record(self, chosen: str, time: datetime | None = None) -> dict:
+        """Write the judgment of the current pair; on disk (fsync-ed) when this returns.
+
+        Parameters
+        ----------
+        chosen : {'left', 'right'}
+            The side judged more natural.
+        time : datetime, optional
+            When; default now (UTC).  Written in ISO 8601.
+
+        Returns
+        -------
+        dict
+            The line written.
+        """
+        if chosen not in _SIDES:
+            raise InputError(f"chosen must be 'left' or 'right', got {chosen!r}")
+        trial = self.next_trial
+        if trial is None:
+            raise InputError(f"{self.path}: every pair of the schedule is judged ({len(self.schedule)})")
+        better, worse = (trial.left, trial.right) if chosen == "left" else (trial.right, trial.left)
+        when = (time or datetime.now(timezone.utc)).isoformat(timespec="seconds")
+        row = {"better": better, "worse": worse, "trial": str(trial.index), "left": trial.left,
+               "right": trial.right, "chosen": chosen, "seed": str(self.seed),
+               "schedule": self.schedule.fingerprint, "time": when}
+        if not self.path.exists():
+            self.rows.append(row)
+            try:
+                self._rewrite()
+            except BaseException:
+                self.rows.pop()
+                raise
+            return row
+        line = _line(row).encode("utf-8")
+        with open(self.path, "ab") as handle:
+            handle.write(line)
+            handle.flush()
+            os.fsync(handle.fileno())
+        self.rows.append(row)
+        return row
+
+    def undo(self) -> dict | None:
+        """Remove the last judgment (atomic rewrite); returns it, or None when there is none."""
+        if not self.rows:
+            return None
+        last = self.rows.pop()
+        try:
+            self._rewrite()
+        except BaseException:
+            self.rows.append(last)
+            raise
+        return last
+
+    def _rewrite(self) -> None:
+        """Header and :attr:`rows` to a temporary file, fsync, ``os.replace``, fsync the directory."""
+        directory = self.path.parent
+        created = not directory.exists()
+        directory.mkdir(parents=True, exist_ok=True)
+        if created:
+            _fsync_directory(directory.parent)
+        text = ",".join(COLUMNS) + "\n" + "".join(_line(r) for r in self.rows)
+        fd, temporary = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=directory)
+        try:
+            with os.fdopen(fd, "wb") as handle:
+                handle.write(text.encode("utf-8"))
+                handle.flush()
+                os.fsync(handle.fileno())
+            os.replace(temporary, self.path)
+        except BaseException:
+            Path(temporary).unlink(missing_ok=True)
+            raise
+        _fsync_directory(directory)
+
+
+ERRATA = (
+    Erratum(
+        key="study-judging-design",
+        where="§2.3 (the subject scores the comfort of each track)",
+        kind="reconstruction",
+        paper="The subject compares the ten recorded tracks; 45 pairwise judgments.",
+        ours="With a lab's own reaches every pair is judged up to 12 reaches (66 pairs); above that a cyclic "
+             "design compares each reach all_pairs_limit - 1 times (±1), connected. Order and left/right "
+             "sides are drawn from a seed per judge (derived from the name unless given) and written on "
+             "every line of judgments/<judge>.csv.",
+        why="The paper does not say how pairs were shown; a random order and random sides, recorded, keep "
+            "position and order effects out of the judgments and let the schedule be rebuilt.",
+    ),
+)
