@@ -159,6 +159,26 @@ def test_undo_rewrites_atomically(tmp_path):
     judgments.record("right")
     assert JudgmentsFile(folder, "anna").rows[1]["chosen"] == "right"
     assert [p.name for p in judgments.path.parent.iterdir()] == ["anna.csv"]   # no temporary left behind
+    judgments.undo()
+    judgments.undo()
+    assert not judgments.path.exists() and JudgmentsFile(folder, "anna").progress == (0, 6)
+
+
+def test_a_file_written_outside_the_widget_is_read_never_changed(tmp_path):
+    folder = _study(tmp_path, ["A", "B", "C"])
+    (folder / "judgments").mkdir()
+    target = folder / "judgments" / "anna.csv"
+    target.write_text("better,worse,note\nA,B,sure\nC,B,\n")
+    judgments = JudgmentsFile(folder, "anna")
+    assert judgments.outside == [("A", "B"), ("C", "B")] and judgments.pairs() == judgments.outside
+    assert judgments.done and judgments.progress == (2, 2) and judgments.next_trial is None
+    for action in (lambda: judgments.record("left"), judgments.undo):
+        with pytest.raises(InputError, match="anna.csv was not written by the judging widget"):
+            action()
+    assert target.read_text() == "better,worse,note\nA,B,sure\nC,B,\n"
+    target.write_text("better,worse\n")
+    with pytest.raises(DataFileError, match="anna.csv: a header and no judgment"):
+        JudgmentsFile(folder, "anna")
 
 
 def test_torn_last_line_is_dropped_and_the_pair_asked_again(tmp_path):
@@ -178,7 +198,7 @@ def test_torn_last_line_is_dropped_and_the_pair_asked_again(tmp_path):
     judgments.path.write_bytes(b"better,wor")
     fresh = JudgmentsFile(folder, "anna")
     assert fresh.progress == (0, 6) and fresh.dropped == "better,wor"
-    assert judgments.path.read_text() == ",".join(COLUMNS) + "\n"
+    assert not judgments.path.exists()
 
 
 def test_bad_files_name_the_file(tmp_path):
@@ -195,7 +215,7 @@ def test_bad_files_name_the_file(tmp_path):
         JudgmentsFile(folder, "anna", seed=1)
     (folder / "recordings" / "E.csv").unlink()
     cases = {
-        "better,worse,notes\nA,B,x\n": r"anna.csv: columns better,worse,notes .*unknown \['notes'\]",
+        "better,worse,trial,notes\nA,B,0,x\n": r"anna.csv: columns better,worse,trial,notes .*unknown \['notes'\]",
         "": "anna.csv: empty",
         good + good.splitlines()[-1] + "\n": "anna.csv, line 4: trial '1', expected 2",
         good.replace(",left,1,", ",up,1,"): "chosen must be left or right",

@@ -96,8 +96,8 @@ def test_bad_judgments_file_is_refused_by_name(small, tmp_path):
     folder = tmp_path / "s"
     shutil.copytree(small / "recordings", folder / "recordings")
     (folder / "judgments").mkdir()
-    (folder / "judgments" / "anna.csv").write_text("better,worse,comment\nT1,T2,x\n")
-    with pytest.raises(DataFileError, match=r"anna\.csv: columns better,worse,comment"):
+    (folder / "judgments" / "anna.csv").write_text("better,worse,chosen,comment\nT1,T2,left,x\n")
+    with pytest.raises(DataFileError, match=r"anna\.csv: columns better,worse,chosen,comment"):
         judging_widget(folder, "anna")
     with pytest.raises(InputError, match="min_view_s"):
         judging_widget(folder, "bert", min_view_s=-1)

@@ -16,7 +16,10 @@ drawn from a seed (one per judge, :func:`judge_seed`), and :class:`JudgmentsFile
   not a judgment; it is dropped on opening, the file rewritten atomically without it, and
   :attr:`JudgmentsFile.dropped` says what was dropped;
 * :meth:`JudgmentsFile.undo` removes the last judgment by an atomic rewrite (temporary file,
-  fsync, ``os.replace``, directory fsync).
+  fsync, ``os.replace``, directory fsync);
+* a judge's file in the study format that the widget did not write (``better,worse`` and
+  perhaps other columns, none of the schedule's) is read as it is and never changed: nothing
+  is asked of that judge.
 
 Up to ``all_pairs_limit`` reaches (12) every pair is judged; above it a cyclic design asks
 for ``per_reach`` comparisons of every reach (default ``all_pairs_limit - 1``, as many as in
@@ -311,11 +314,13 @@ class JudgmentsFile:
         The judgments on disk, in order (values as strings).
     dropped : str
         The torn last line dropped on opening ('' when there was none).
+    outside : list of (str, str) or None
+        The (better, worse) rows of a file the widget did not write (read only), else None.
 
     Raises
     ------
     DataFileError
-        Naming the file: columns other than :data:`COLUMNS`, a line from another schedule
+        Naming the file: some schedule columns but not exactly :data:`COLUMNS`, a line from another schedule
         (other seed, reaches or design), a pair out of order or judged twice.
 
     Examples
@@ -342,6 +347,7 @@ class JudgmentsFile:
                                       per_reach=per_reach)
         self.path = self.folder / "judgments" / f"{judge}.csv"
         self.rows: list[dict] = []
+        self.outside: list | None = None
         self.dropped = ""
         if self.path.exists():
             self._load()
@@ -366,6 +372,9 @@ class JudgmentsFile:
             self._rewrite()
             return
         header = next(csv.reader([lines[0]]))
+        if {"better", "worse"} <= set(header) and not set(header) & set(COLUMNS[2:]):
+            self._load_outside(lines, header)
+            return
         if tuple(header) != COLUMNS:
             unknown = [c for c in header if c not in COLUMNS]
             missing = [c for c in COLUMNS if c not in header]
@@ -383,6 +392,12 @@ class JudgmentsFile:
         if torn:
             self.dropped = torn
             self._rewrite()
+
+    def _load_outside(self, lines, header) -> None:
+        """A file of the study format (better,worse, other columns) not written here: read, never changed."""
+        self.outside = [(r["better"], r["worse"]) for r in csv.DictReader(lines, fieldnames=header)][1:]
+        if not self.outside:
+            raise DataFileError(f"{self.path}: a header and no judgment")
 
     def _check_row(self, row: dict, number: int) -> None:
         where = f"{self.path}, line {number}"
@@ -411,12 +426,15 @@ class JudgmentsFile:
     # -- state ---------------------------------------------------------------------------------
     @property
     def progress(self) -> tuple[int, int]:
-        """(judged, asked)."""
+        """(judged, asked); for a file written outside the widget (judgments, judgments)."""
+        if self.outside is not None:
+            return len(self.outside), len(self.outside)
         return len(self.rows), len(self.schedule)
 
     @property
     def done(self) -> bool:
-        return len(self.rows) == len(self.schedule)
+        """Every pair judged, or a file written outside the widget (nothing is asked of it)."""
+        return self.outside is not None or len(self.rows) == len(self.schedule)
 
     @property
     def next_trial(self) -> Trial | None:
@@ -425,7 +443,14 @@ class JudgmentsFile:
 
     def pairs(self) -> list[tuple[str, str]]:
         """The judgments as (better, worse) names."""
+        if self.outside is not None:
+            return list(self.outside)
         return [(r["better"], r["worse"]) for r in self.rows]
+
+    def _writable(self) -> None:
+        if self.outside is not None:
+            raise InputError(f"{self.path} was not written by the judging widget (it has no schedule columns): "
+                             f"it is read, never changed; choose another judge name to judge")
 
     # -- writing -------------------------------------------------------------------------------
     def record(self, chosen: str, time: datetime | None = None) -> dict:
@@ -443,6 +468,7 @@ class JudgmentsFile:
         dict
             The line written.
         """
+        self._writable()
         if chosen not in _SIDES:
             raise InputError(f"chosen must be 'left' or 'right', got {chosen!r}")
         trial = self.next_trial
@@ -470,7 +496,11 @@ class JudgmentsFile:
         return row
 
     def undo(self) -> dict | None:
-        """Remove the last judgment (atomic rewrite); returns it, or None when there is none."""
+        """Remove the last judgment (atomic rewrite); returns it, or None when there is none.
+
+        Removing the only judgment removes the file (a study's judgments/ holds no empty file).
+        """
+        self._writable()
         if not self.rows:
             return None
         last = self.rows.pop()
@@ -482,8 +512,16 @@ class JudgmentsFile:
         return last
 
     def _rewrite(self) -> None:
-        """Header and :attr:`rows` to a temporary file, fsync, ``os.replace``, fsync the directory."""
+        """Header and :attr:`rows` to a temporary file, fsync, ``os.replace``, fsync the directory.
+
+        No rows: the file is removed (unlink, fsync the directory).
+        """
         directory = self.path.parent
+        if not self.rows:
+            if self.path.exists():
+                self.path.unlink()
+                _fsync_directory(directory)
+            return
         created = not directory.exists()
         directory.mkdir(parents=True, exist_ok=True)
         if created:

@@ -148,9 +148,12 @@ class JudgingWidget:
     def _show(self) -> None:
         judged, asked = self.judgments.progress
         self.progress.value = f"<span class='cpnet-judge-count'>{judged} / {asked}</span> judged"
+        if self.judgments.outside is not None:
+            self.progress.value += " (a file written outside the widget: read as it is, nothing to judge)"
+            self.undo_button.disabled = True
         self.bar.value = judged
         trial = self.judgments.next_trial
-        self.undo_button.disabled = judged == 0
+        self.undo_button.disabled = judged == 0 or self.judgments.outside is not None
         if trial is None:
             self.play.playing = False
             self.stage.layout.display = "none"
@@ -253,7 +256,7 @@ class JudgingWidget:
 
 
 def result_html(result, judgments: JudgmentsFile) -> str:
-    """The end of judging in words: the optimum, intransitive triples and contradictions."""
+    """The end of judging in words: the optimum, intransitive triples and contradictions (HTML)."""
     triples = list(result.intransitive)
     if triples:
         listed = "".join(f"<li>{' ≻ '.join(html.escape(str(x)) for x in (*t, t[0]))}</li>" for t in triples)
@@ -261,7 +264,9 @@ def result_html(result, judgments: JudgmentsFile) -> str:
     else:
         cycles = "<p>No intransitive triple: the judgments are consistent with one ranking.</p>"
     contradictions = len(result.contradictions)
-    return (f"<div class='cpnet-judge-summary'><p><b>All {judgments.progress[1]} pairs judged.</b> Learned from "
+    done = (f"{judgments.progress[0]} judgments (written outside the widget)" if judgments.outside is not None
+            else f"All {judgments.progress[1]} pairs judged.")
+    return (f"<div class='cpnet-judge-summary'><p><b>{done}</b> Learned from "
             f"<code>{html.escape(str(judgments.path))}</code> by <code>run_study</code>: optimum "
             f"<b class='cpnet-optimum'>{html.escape(result.optimum)}</b>; {contradictions} contradiction(s).</p>"
             f"{cycles}</div>")
