@@ -289,3 +289,23 @@ def test_a_killed_judging_process_loses_nothing_and_duplicates_nothing(tmp_path)
     pairs = Counter(frozenset((r["better"], r["worse"])) for r in rows)
     assert len(pairs) == 45 and set(pairs.values()) == {1}
     assert all(_score(r["better"]) < _score(r["worse"]) for r in rows)
+
+
+def test_working_copy_is_made_once_and_never_overwritten(tmp_path):
+    source = _study(tmp_path, ["A", "B"])
+    (source / "study.toml").write_text("")
+    (source / "results").mkdir()
+    (source / "judgments").mkdir()
+    (source / "judgments" / "shipped.csv").write_text("better,worse\nA,B\n")
+    target = judging.working_copy(source, tmp_path / "build" / "copy")
+    assert sorted(p.name for p in target.iterdir()) == ["judgments", "recordings", "study.toml"]
+    JudgmentsFile(target, "anna").record("left")
+    (source / "recordings" / "C.csv").write_text("t,x,y,z\n")
+    again = judging.working_copy(source, target)
+    assert again == target and (target / "judgments" / "anna.csv").exists()
+    assert not (target / "recordings" / "C.csv").exists() and not (source / "judgments" / "anna.csv").exists()
+    (tmp_path / "other").mkdir()
+    with pytest.raises(DataFileError, match="not a study folder"):
+        judging.working_copy(source, tmp_path / "other")
+    with pytest.raises(DataFileError, match="no recordings"):
+        judging.working_copy(tmp_path / "other", tmp_path / "x")

@@ -45,7 +45,7 @@ from cpnet_lab.errors import DataFileError, InputError
 from cpnet_lab.rng import make_rng
 
 __all__ = ["ALL_PAIRS_LIMIT", "COLUMNS", "Trial", "Schedule", "JudgmentsFile", "judge_seed", "design_pairs",
-           "judgments_asked", "make_schedule", "reach_names", "recording_paths", "ERRATA"]
+           "judgments_asked", "make_schedule", "reach_names", "recording_paths", "working_copy", "ERRATA"]
 
 #: Largest number of reaches for which every pair is judged.
 ALL_PAIRS_LIMIT = 12
@@ -276,6 +276,57 @@ def recording_paths(folder) -> dict:
 def reach_names(folder) -> list[str]:
     """The reach names of a study folder (:func:`recording_paths`), sorted."""
     return list(recording_paths(folder))
+
+
+def working_copy(source, target) -> Path:
+    """A copy of the study folder ``source`` at ``target`` to judge in, made only if ``target`` is missing.
+
+    ``study.toml``, ``recordings/`` and ``judgments/`` are copied (``results/`` is not); an
+    existing ``target`` is used as it is and never overwritten, so judgments made in it are
+    kept from one session to the next and ``source`` is never written.
+
+    Returns
+    -------
+    pathlib.Path
+        ``target``.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> source = pathlib.Path(tempfile.mkdtemp())
+    >>> (source / "recordings").mkdir()
+    >>> _ = (source / "recordings" / "A.csv").write_text("t,x,y,z\\n")
+    >>> target = working_copy(source, source.parent / (source.name + "-copy"))
+    >>> sorted(p.name for p in target.iterdir())
+    ['recordings']
+    """
+    import shutil
+
+    source, target = Path(source), Path(target)
+    if target.exists():
+        if not (target / "recordings").is_dir():
+            raise DataFileError(f"{target}: exists but is not a study folder (no recordings/); choose another place")
+        return target
+    if not (source / "recordings").is_dir():
+        raise DataFileError(f"{source}: not a study folder (no recordings/)")
+    staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=_parent(target)))
+    try:
+        for name in ("study.toml", "recordings", "judgments"):
+            item = source / name
+            if item.is_dir():
+                shutil.copytree(item, staging / name)
+            elif item.is_file():
+                shutil.copy2(item, staging / name)
+        os.replace(staging, target)
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise
+    return target
+
+
+def _parent(target: Path) -> Path:
+    target.parent.mkdir(parents=True, exist_ok=True)
+    return target.parent
 
 
 def _fsync_directory(directory: Path) -> None:
