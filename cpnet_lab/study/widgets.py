@@ -19,11 +19,12 @@ the state of the file (complete or not).
 from __future__ import annotations
 
 import html
+import threading
 import time
 
 from cpnet_lab.errors import CpnetLabError, InputError
 from cpnet_lab.study.judging import ALL_PAIRS_LIMIT, JudgmentsFile, recording_paths
-from cpnet_lab.study.judging_plots import FPS, frame_count, reach_motion, render_frames, shared_limits, cpnet_png
+from cpnet_lab.study.judging_plots import FPS, cpnet_png, reach_motion, render_frames, shared_limits
 
 __all__ = ["KEYS", "MIN_VIEW_S", "JudgingWidget", "judging_widget"]
 
@@ -35,6 +36,21 @@ MIN_VIEW_S = 0.5
 
 class JudgingWidget:
     """The judging widget of one judge on one study folder (build it with :func:`judging_widget`).
+
+    Parameters
+    ----------
+    folder, judge, seed, all_pairs_limit, per_reach
+        As for :class:`~cpnet_lab.study.judging.JudgmentsFile`.
+    fps : int, optional
+        Replay frames per second (real time).
+    min_view_s : float, optional
+        Answers sooner than this after a pair appears are not taken (:data:`MIN_VIEW_S`).
+    autoplay : bool, optional
+        Start the replay of each new pair.
+    prefetch : bool, optional
+        Draw the next pair's frames in a background thread while the judge watches this one.
+    study_options : dict, optional
+        Keywords of :func:`cpnet_lab.study.run_study` at the end (e.g. ``out``).
 
     Attributes
     ----------
@@ -59,7 +75,7 @@ class JudgingWidget:
 
     def __init__(self, folder, judge: str, seed: int | None = None, *, all_pairs_limit: int = ALL_PAIRS_LIMIT,
                  per_reach: int | None = None, fps: int = FPS, min_view_s: float = MIN_VIEW_S,
-                 autoplay: bool = True, study_options: dict | None = None):
+                 autoplay: bool = True, prefetch: bool = True, study_options: dict | None = None):
         import ipywidgets as widgets
 
         self.judgments = JudgmentsFile(folder, judge, seed, all_pairs_limit=all_pairs_limit, per_reach=per_reach)
@@ -68,6 +84,8 @@ class JudgingWidget:
         if not isinstance(min_view_s, (int, float)) or isinstance(min_view_s, bool) or min_view_s < 0:
             raise InputError(f"min_view_s must be a number of seconds >= 0, got {min_view_s!r}")
         self.fps, self.min_view_s, self.autoplay = fps, float(min_view_s), bool(autoplay)
+        self.prefetch = bool(prefetch)
+        self._lock = threading.Lock()
         self.study_options = dict(study_options or {})
         self._paths = recording_paths(folder)
         self._motions: dict = {}
@@ -84,6 +102,8 @@ class JudgingWidget:
                                         layout=widgets.Layout(width="260px"))
         widgets.jslink((self.play, "value"), (self.slider, "value"))
         self.play.observe(self._on_frame, names="value")
+        self.play._view_count = 0                    # the front end counts its views: see _on_view
+        self.play.observe(self._on_view, names="_view_count")
         self.replay_button = widgets.Button(description="replay both", icon="repeat")
         self.replay_button.on_click(lambda _: self.replay())
         button = dict(layout=widgets.Layout(width="230px", height="40px"))
@@ -128,18 +148,14 @@ class JudgingWidget:
         self._show()
 
     # -- what is on screen ---------------------------------------------------------------------
-    def _motion(self, name):
-        if not self._motions:
-            self._motions = {n: reach_motion(p, name=n) for n, p in self._paths.items()}
-        return self._motions[name]
-
     def _frames_of(self, name) -> list:
-        if name not in self._frames:
-            motion = self._motion(name)
-            if self._limits is None:
+        with self._lock:
+            if not self._motions:
+                self._motions = {n: reach_motion(p, name=n) for n, p in self._paths.items()}
                 self._limits = shared_limits(self._motions.values())
-            self._frames[name] = render_frames(motion, self._limits, fps=self.fps)
-        return self._frames[name]
+            if name not in self._frames:
+                self._frames[name] = render_frames(self._motions[name], self._limits, fps=self.fps)
+            return self._frames[name]
 
     def _frame(self, name, k: int) -> bytes:
         frames = self._frames_of(name)
@@ -147,14 +163,10 @@ class JudgingWidget:
 
     def _show(self) -> None:
         judged, asked = self.judgments.progress
-        self.progress.value = f"<span class='cpnet-judge-count'>{judged} / {asked}</span> judged"
-        if self.judgments.outside is not None:
-            self.progress.value += " (a file written outside the widget: read as it is, nothing to judge)"
-            self.undo_button.disabled = True
-        self.bar.value = judged
         trial = self.judgments.next_trial
         self.undo_button.disabled = judged == 0 or self.judgments.outside is not None
         if trial is None:
+            self._progress()
             self.play.playing = False
             self.stage.layout.display = "none"
             self._finish()
@@ -163,16 +175,44 @@ class JudgingWidget:
         self.result_box.children = ()
         self.result = None
         self.play.playing = False
-        last = max(frame_count(self._motion(n), self.fps) for n in (trial.left, trial.right)) - 1
-        self._frames_of(trial.left), self._frames_of(trial.right)
-        self.play.max = self.slider.max = max(last, 1)
-        if self.play.value != 0:
-            self.play.value = 0          # draws frame 0 through _on_frame
-        else:
-            self._on_frame()
+        answering = (self.left_button, self.right_button)
+        for button in answering:
+            button.disabled = True                 # while the next pair is prepared
+        try:
+            last = max(len(self._frames_of(n)) for n in (trial.left, trial.right)) - 1
+            self.play.max = self.slider.max = max(last, 1)
+            if self.play.value != 0:
+                self.play.value = 0                # draws frame 0 through _on_frame
+            else:
+                self._on_frame()
+        finally:
+            for button in answering:
+                button.disabled = False
+        self._progress()                           # with the new pair, not before it
         self._shown_at = time.monotonic()
         if self.autoplay:
             self.play.playing = True
+        self._prefetch()
+
+    def _progress(self) -> None:
+        judged, asked = self.judgments.progress
+        self.progress.value = f"<span class='cpnet-judge-count'>{judged} / {asked}</span> judged"
+        if self.judgments.outside is not None:
+            self.progress.value += " (a file written outside the widget: read as it is, nothing to judge)"
+        self.bar.value = judged
+
+    def _prefetch(self) -> None:
+        """Render the next pair's reaches in a background thread, so it appears without waiting."""
+        judged = self.judgments.progress[0]
+        upcoming = self.judgments.schedule.trials[judged + 1:judged + 2]
+        missing = [n for t in upcoming for n in (t.left, t.right) if n not in self._frames]
+        if self.prefetch and missing:
+            threading.Thread(target=lambda: [self._frames_of(n) for n in missing], daemon=True).start()
+
+    def _on_view(self, change) -> None:
+        """A view of the player appeared: start it (a Play shown already playing does not run)."""
+        if self.autoplay and change["new"] and not change["old"] and self.judgments.next_trial is not None:
+            self.replay()
 
     def _on_frame(self, change=None) -> None:
         trial = self.judgments.next_trial
