@@ -236,13 +236,13 @@ def test_bad_files_name_the_file(tmp_path):
 
 
 def test_study_folder_errors(tmp_path):
-    with pytest.raises(DataFileError, match="no recordings folder"):
+    with pytest.raises(InputError, match="no recordings folder"):
         JudgmentsFile(tmp_path, "anna")
     folder = _study(tmp_path, ["A"])
-    with pytest.raises(DataFileError, match="1 recording"):
+    with pytest.raises(InputError, match="1 recording"):
         judging.reach_names(folder)
     (folder / "recordings" / "A.json").write_text("{}")
-    with pytest.raises(DataFileError, match="same reach name 'A'"):
+    with pytest.raises(InputError, match="'A'"):
         judging.reach_names(folder)
 
 

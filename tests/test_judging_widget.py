@@ -120,7 +120,7 @@ def test_the_end_shows_run_study_of_the_judge(study, tmp_path):
     assert widget.result.cpnet.parents == expected.cpnet.parents
     summary = widget.result_box.children[0].value
     assert expected.optimum in summary and "45 pairs judged" in summary
-    assert widget.result_box.children[1].value.startswith(PNG)
+    assert bytes(widget.result_box.children[1].value[:4]) == PNG
     reopened = judging_widget(folder, "anna")
     assert reopened.result.optimum == expected.optimum and reopened.judgments.done
     assert len(JudgmentsFile(folder, "anna").rows) == 45

@@ -45,7 +45,7 @@ from cpnet_lab.errors import DataFileError, InputError
 from cpnet_lab.rng import make_rng
 
 __all__ = ["ALL_PAIRS_LIMIT", "COLUMNS", "Trial", "Schedule", "JudgmentsFile", "judge_seed", "design_pairs",
-           "judgments_asked", "make_schedule", "reach_names", "recording_paths", "working_copy", "ERRATA"]
+           "judgments_asked", "make_schedule", "reach_names", "working_copy", "ERRATA"]
 
 #: Largest number of reaches for which every pair is judged.
 ALL_PAIRS_LIMIT = 12
@@ -251,31 +251,12 @@ def make_schedule(reaches, seed: int, *, all_pairs_limit: int = ALL_PAIRS_LIMIT,
     return Schedule(tuple(names), seed, k, tuple(trials), digest[:12])
 
 
-def recording_paths(folder) -> dict:
-    """Reach name -> recording file of a study folder: the files of ``recordings/`` by stem, sorted.
-
-    Hidden files (``.*``) are skipped.  Raises DataFileError when the folder has fewer than two
-    recordings or two files share a stem.
-    """
-    directory = Path(folder) / "recordings"
-    if not directory.is_dir():
-        raise DataFileError(f"{directory}: no recordings folder (a study folder holds recordings/ and judgments/)")
-    found: dict[str, Path] = {}
-    for path in sorted(directory.iterdir()):
-        if path.name.startswith(".") or not path.is_file():
-            continue
-        if path.stem in found:
-            raise DataFileError(f"{directory}: {found[path.stem].name} and {path.name} give the same reach name "
-                                f"{path.stem!r}")
-        found[path.stem] = path
-    if len(found) < 2:
-        raise DataFileError(f"{directory}: {len(found)} recording(s); judging needs at least 2 reaches")
-    return dict(sorted(found.items()))
-
-
 def reach_names(folder) -> list[str]:
-    """The reach names of a study folder (:func:`recording_paths`), sorted."""
-    return list(recording_paths(folder))
+    """The reach names of a study folder, the stems of ``recordings/``
+    (:func:`cpnet_lab.study.folder.list_recordings`, which raises InputError naming the folder)."""
+    from cpnet_lab.study.folder import list_recordings
+
+    return list(list_recordings(folder))
 
 
 def working_copy(source, target) -> Path:

@@ -23,7 +23,8 @@ import threading
 import time
 
 from cpnet_lab.errors import CpnetLabError, InputError
-from cpnet_lab.study.judging import ALL_PAIRS_LIMIT, JudgmentsFile, recording_paths
+from cpnet_lab.study.folder import list_recordings, read_config, reader_options
+from cpnet_lab.study.judging import ALL_PAIRS_LIMIT, JudgmentsFile
 from cpnet_lab.study.judging_plots import FPS, cpnet_png, reach_motion, render_frames, shared_limits
 
 __all__ = ["KEYS", "MIN_VIEW_S", "JudgingWidget", "judging_widget"]
@@ -87,7 +88,8 @@ class JudgingWidget:
         self.prefetch = bool(prefetch)
         self._lock = threading.Lock()
         self.study_options = dict(study_options or {})
-        self._paths = recording_paths(folder)
+        self._paths = list_recordings(folder)
+        self._config = read_config(folder)
         self._motions: dict = {}
         self._frames: dict = {}
         self._limits = None
@@ -151,7 +153,8 @@ class JudgingWidget:
     def _frames_of(self, name) -> list:
         with self._lock:
             if not self._motions:
-                self._motions = {n: reach_motion(p, name=n) for n, p in self._paths.items()}
+                self._motions = {n: reach_motion(p, name=n, **reader_options(p, self._config))
+                                 for n, p in self._paths.items()}
                 self._limits = shared_limits(self._motions.values())
             if name not in self._frames:
                 self._frames[name] = render_frames(self._motions[name], self._limits, fps=self.fps)
@@ -282,7 +285,8 @@ class JudgingWidget:
         from cpnet_lab.study import run_study
 
         try:
-            self.result = run_study(self.judgments.folder, judge=self.judgments.judge, **self.study_options)
+            self.result = run_study(self.judgments.folder, judge=self.judgments.judge,
+                                    **{"progress": False, **self.study_options})
         except CpnetLabError as exc:
             self.result_box.children = (widgets.HTML(f"<span style='color:#b00'>Every pair is judged, but the study "
                                                      f"could not be learned: {html.escape(str(exc))}</span>"),)
