@@ -309,3 +309,31 @@ def test_working_copy_is_made_once_and_never_overwritten(tmp_path):
         judging.working_copy(source, tmp_path / "other")
     with pytest.raises(DataFileError, match="no recordings"):
         judging.working_copy(tmp_path / "other", tmp_path / "x")
+
+
+def test_outside_files_are_read_whole_whatever_their_line_ends(tmp_path):
+    folder = _study(tmp_path, ["A", "B", "C"])
+    (folder / "judgments").mkdir()
+    target = folder / "judgments" / "anna.csv"
+    for data in (b"better,worse\nA,B\nC,B", b"\xef\xbb\xbfbetter,worse\r\nA,B\r\nC,B\r\n", b"worse,better\nB,A\nB,C\n"):
+        target.write_bytes(data)
+        assert JudgmentsFile(folder, "anna").outside == [("A", "B"), ("C", "B")]
+        assert target.read_bytes() == data
+    target.write_bytes(b"better,worse")
+    with pytest.raises(DataFileError, match="a header and no judgment"):
+        JudgmentsFile(folder, "anna")
+    assert target.read_bytes() == b"better,worse"
+
+
+def test_a_file_changed_by_someone_else_is_not_written(tmp_path):
+    folder = _study(tmp_path, ["A", "B", "C"])
+    first, second = JudgmentsFile(folder, "anna"), JudgmentsFile(folder, "anna")
+    first.record("left")
+    with pytest.raises(DataFileError, match="anna.csv: changed by someone else"):
+        second.record("left")
+    first.record("right")
+    stale = JudgmentsFile(folder, "anna")
+    first.undo()
+    with pytest.raises(DataFileError, match="changed by someone else"):
+        stale.undo()
+    assert JudgmentsFile(folder, "anna").progress == (1, 3)

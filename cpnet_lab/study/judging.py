@@ -381,6 +381,7 @@ class JudgmentsFile:
         self.rows: list[dict] = []
         self.outside: list | None = None
         self.dropped = ""
+        self._size: int | None = None
         if self.path.exists():
             self._load()
 
@@ -391,22 +392,24 @@ class JudgmentsFile:
         except OSError as exc:
             raise DataFileError(f"{self.path}: cannot be read ({exc})") from exc
         try:
-            text = data.decode("utf-8")
+            text = data.decode("utf-8-sig")
         except UnicodeDecodeError as exc:
             raise DataFileError(f"{self.path}: not UTF-8 text ({exc})") from exc
-        complete, _, torn = text.rpartition("\n")
-        if complete == "" and torn == "":
-            raise DataFileError(f"{self.path}: empty; a judgments file starts with the header "
-                                f"{','.join(COLUMNS)} (delete the empty file to start judging)")
-        lines = complete.split("\n") if complete else []
-        if not lines:
-            self.dropped = torn             # a header whose write was interrupted: nothing was judged
+        self._size = len(data)
+        if not text:
+            raise DataFileError(f"{self.path}: empty; a judgments file starts with a header better,worse "
+                                f"(delete the empty file to start judging)")
+        header = next(csv.reader(io.StringIO(text)), [])
+        if {"better", "worse"} <= set(header) and not set(header) & set(COLUMNS[2:]):
+            self._load_outside(text)
+            return
+        if "\n" not in text and ",".join(COLUMNS).startswith(text):
+            self.dropped = text             # the header's write was interrupted: nothing was judged
             self._rewrite()
             return
-        header = next(csv.reader([lines[0]]))
-        if {"better", "worse"} <= set(header) and not set(header) & set(COLUMNS[2:]):
-            self._load_outside(lines, header)
-            return
+        complete, _, torn = text.rpartition("\n")
+        lines = complete.split("\n")
+        header = next(csv.reader([lines[0]]), [])
         if tuple(header) != COLUMNS:
             unknown = [c for c in header if c not in COLUMNS]
             missing = [c for c in COLUMNS if c not in header]
@@ -425,11 +428,21 @@ class JudgmentsFile:
             self.dropped = torn
             self._rewrite()
 
-    def _load_outside(self, lines, header) -> None:
+    def _load_outside(self, text: str) -> None:
         """A file of the study format (better,worse, other columns) not written here: read, never changed."""
-        self.outside = [(r["better"], r["worse"]) for r in csv.DictReader(lines, fieldnames=header)][1:]
+        self.outside = [(r["better"], r["worse"]) for r in csv.DictReader(io.StringIO(text))]
         if not self.outside:
             raise DataFileError(f"{self.path}: a header and no judgment")
+
+    def _unchanged(self) -> None:
+        """Refuse to write when the file changed since it was read or written here (another widget, an editor)."""
+        try:
+            size = self.path.stat().st_size
+        except FileNotFoundError:
+            size = None
+        if size != self._size:
+            raise DataFileError(f"{self.path}: changed by someone else since it was opened (is the judge open in "
+                                f"another widget?); nothing was written: open it again to go on")
 
     def _check_row(self, row: dict, number: int) -> None:
         where = f"{self.path}, line {number}"
@@ -511,6 +524,7 @@ class JudgmentsFile:
         row = {"better": better, "worse": worse, "trial": str(trial.index), "left": trial.left,
                "right": trial.right, "chosen": chosen, "seed": str(self.seed),
                "schedule": self.schedule.fingerprint, "time": when}
+        self._unchanged()
         if not self.path.exists():
             self.rows.append(row)
             try:
@@ -524,6 +538,7 @@ class JudgmentsFile:
             handle.write(line)
             handle.flush()
             os.fsync(handle.fileno())
+        self._size += len(line)
         self.rows.append(row)
         return row
 
@@ -535,6 +550,7 @@ class JudgmentsFile:
         self._writable()
         if not self.rows:
             return None
+        self._unchanged()
         last = self.rows.pop()
         try:
             self._rewrite()
@@ -553,16 +569,17 @@ class JudgmentsFile:
             if self.path.exists():
                 self.path.unlink()
                 _fsync_directory(directory)
+            self._size = None
             return
         created = not directory.exists()
         directory.mkdir(parents=True, exist_ok=True)
         if created:
             _fsync_directory(directory.parent)
-        text = ",".join(COLUMNS) + "\n" + "".join(_line(r) for r in self.rows)
+        text = (",".join(COLUMNS) + "\n" + "".join(_line(r) for r in self.rows)).encode("utf-8")
         fd, temporary = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=directory)
         try:
             with os.fdopen(fd, "wb") as handle:
-                handle.write(text.encode("utf-8"))
+                handle.write(text)
                 handle.flush()
                 os.fsync(handle.fileno())
             os.replace(temporary, self.path)
@@ -570,6 +587,7 @@ class JudgmentsFile:
             Path(temporary).unlink(missing_ok=True)
             raise
         _fsync_directory(directory)
+        self._size = len(text)
 
 
 ERRATA = (
