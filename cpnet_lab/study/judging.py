@@ -14,7 +14,9 @@ drawn from a seed (one per judge, :func:`judge_seed`), and :class:`JudgmentsFile
   and a file from another schedule is refused;
 * a torn last line (no final newline: the write of the pair on screen was interrupted) is
   not a judgment; it is dropped on opening, the file rewritten atomically without it, and
-  :attr:`JudgmentsFile.dropped` says what was dropped;
+  :attr:`JudgmentsFile.dropped` says what was dropped (the pair is asked again);
+* a file that changed on disk since it was read or written here (the same judge open in a
+  second widget, an editor) is not written to: the call raises and nothing is lost;
 * :meth:`JudgmentsFile.undo` removes the last judgment by an atomic rewrite (temporary file,
   fsync, ``os.replace``, directory fsync);
 * a judge's file in the study format that the widget did not write (``better,worse`` and

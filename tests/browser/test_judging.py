@@ -82,6 +82,18 @@ def _kernel_pid(base: str, token: str, name: str) -> int:
     raise AssertionError(f"no process of kernel {kernel}")
 
 
+def _replay_advances(page, seconds: float = 20) -> bool:
+    """Both images change (new frames arrive) within ``seconds``."""
+    sides = [PANEL + "img.cpnet-judge-left-image", PANEL + "img.cpnet-judge-right-image"]
+    start = [page.locator(s).first.get_attribute("src") for s in sides]
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        page.wait_for_timeout(200)
+        if all(page.locator(s).first.get_attribute("src") != v for s, v in zip(sides, start)):
+            return True
+    return False
+
+
 def _answer(page, schedule, shipped, count: int, how: str) -> str:
     """Answer trial ``count`` as the shipped judgments do, by button or key; returns the side."""
     trial = schedule.trials[count]
@@ -117,9 +129,8 @@ def test_judging_in_the_browser_survives_a_killed_kernel(lab, browser_context, t
     for name in ("left-image", "right-image"):
         image = page.locator(PANEL + f"img.cpnet-judge-{name}, {PANEL}.cpnet-judge-{name} img").first
         assert image.evaluate("i => i.naturalWidth") > 200, name
-    sources = [page.locator(PANEL + "img.cpnet-judge-left-image").first.get_attribute("src")]
-    page.wait_for_timeout(800)
-    sources.append(page.locator(PANEL + "img.cpnet-judge-left-image").first.get_attribute("src"))
+    page.locator(PANEL + "button.cpnet-judge-replay").first.click()
+    assert _replay_advances(page), "the replay did not advance both reaches"
     sides = []
     for count in range(20):
         sides.append(_answer(page, schedule, shipped, count, "click" if count % 3 else "key"))
@@ -160,7 +171,6 @@ def test_judging_in_the_browser_survives_a_killed_kernel(lab, browser_context, t
     page.close()
     shutdown_kernel(base, token, COPY)
 
-    assert sources[0] != sources[1], "the replay did not advance"
     rows = list(csv.DictReader(open(folder / "judgments" / f"{JUDGE}.csv", newline="")))
     assert [int(r["trial"]) for r in rows] == list(range(45))
     assert [r["chosen"] for r in rows] == sides
