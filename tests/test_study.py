@@ -175,19 +175,24 @@ def test_rerun_by_the_command_is_byte_identical_and_inputs_are_untouched(study_f
     assert after == inputs_before
 
 
-def test_a_rerun_into_its_own_output_is_accepted(pooled_run, study_folder):
+def test_a_rerun_replaces_its_own_files_and_drops_its_stale_ones(pooled_run, study_folder):
     out = pooled_run.out
     listed = (out / MANIFEST).read_text()
-    keep = out / "kr210_joint_trajectory.csv"
-    assert keep.is_file() and "kr210_joint_trajectory.csv" in listed
+    assert "kr210_joint_trajectory.csv" in listed
+    stale = out / "figures" / "old_figure.png"          # as if an earlier run had drawn it
+    stale.parent.mkdir(exist_ok=True)
+    stale.write_bytes(b"png")
+    (out / MANIFEST).write_text(listed + f"{hashlib.sha256(b'png').hexdigest()}  figures/old_figure.png\n")
     again = run_study(study_folder, out=out, progress=False, figures=False)
     assert {p.name for p in again.files} == {p.name for p in pooled_run.files}
-    assert (out / MANIFEST).read_text() == listed
+    assert (out / MANIFEST).read_text() == listed and not stale.exists()
 
 
-def test_command_errors_exit_two_with_a_message(tmp_path, capsys):
+def test_command_errors_exit_two_with_a_message(tmp_path, study_folder, capsys):
     assert main(["study", str(tmp_path / "missing"), "--no-progress"]) == 2
     assert capsys.readouterr().err.startswith("error: ")
+    assert main(["study", str(study_folder), "--alpha1", "2", "--no-progress"]) == 2
+    assert "alpha1 must be a number in [0, 1], got 2.0" in capsys.readouterr().err
 
 
 def test_pool_judgments_takes_the_majority_and_drops_ties():
@@ -205,14 +210,18 @@ def test_intransitive_triples_use_the_majority_of_each_pair():
     assert intransitive_triples({"x": judges["x"]}) == (("A", "B", "C"),)
 
 
-def test_an_undetermined_optimum_is_reported_and_nothing_is_decoded(tmp_path):
+def test_a_contradiction_and_an_undetermined_optimum_are_reported_and_nothing_is_decoded(tmp_path):
     folder = tmp_path / "small"
     (folder / "recordings").mkdir(parents=True)
     (folder / "judgments").mkdir()
     for k in (1, 2, 3, 4):
         shutil.copy(paths.raw_dir() / f"learn10_T{k}.json", folder / "recordings" / f"T{k}.json")
-    (folder / "judgments" / "ann.csv").write_text("better,worse\nT4,T1\nT1,T3\nT1,T2\nT4,T2\nT4,T3\nT2,T3\n")
-    result = run_study(folder, progress=False, figures=False)
+    (folder / "judgments" / "ann.csv").write_text("better,worse\nT4,T1\nT1,T3\nT1,T2\nT4,T2\nT4,T3\nT2,T3\nT1,T4\n")
+    (folder / "study.toml").write_text("alpha1 = 0.1\nalpha2 = 0.5\n")
+    result = run_study(folder, progress=False, figures=False, alpha2=0.8)       # the argument wins
+    assert (result.alpha1, result.alpha2) == (0.1, 0.8)
+    assert result.contradictions == (("T1", "T4"),)          # one judge, the same pair both ways: kept
+    assert len(result.judgments) == 7 and len(result.database) == 5
     assert "?" in result.optimum
     assert result.decoding is None and result.trajectory is None and result.replays == {}
     names = {p.name for p in result.files}
