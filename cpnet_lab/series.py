@@ -39,6 +39,12 @@ RECORDING_FORMATS = {
     "kinect_v2_csv": "Kinect v2 joint CSV, one row per frame and joint: JointType (WristRight = 10), "
                      "TrackingState, camera-space X, Y, Z (m)",
     "xyz_csv": "plain CSV with columns t, x, y, z, already in the paper's Kinect frame",
+    "c3d": "C3D motion-capture file (the biomechanics standard, read with the c3d package): named markers, "
+           "units from the POINT:UNITS parameter, residual < 0 = not seen; lab axes from up/forward",
+    "trc": "OpenSim TRC marker file: tab-separated, units and NumFrames in the header, empty cells = gaps; "
+           "lab axes from up/forward",
+    "vicon_csv": "Vicon Nexus 'Trajectories' CSV export: Subject:Marker columns X, Y, Z (mm), empty cells = "
+                 "gaps; lab axes from up/forward",
 }
 
 _PACKAGE_NAME = re.compile(r"\bcpnet_lab\.([A-Za-z_]\w*)")

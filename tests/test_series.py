@@ -54,9 +54,10 @@ def test_gallery_orders_paper_figures_first(tmp_path):
 
 def test_recording_formats_name_real_readers():
     table = series.recording_formats()
-    assert table["format"].tolist() == ["azure_json", "kinect_v2_csv", "xyz_csv"]
+    assert table["format"].tolist() == ["azure_json", "kinect_v2_csv", "xyz_csv", "c3d", "trc", "vicon_csv"]
     assert "joint='WRIST_RIGHT'" in table.loc[0, "options"]
     assert "units='m'" in table.loc[2, "options"]
+    assert all("marker=None" in table.loc[k, "options"] and "up='+z'" in table.loc[k, "options"] for k in (3, 4, 5))
     assert set(series.RECORDING_FORMATS) == set(table["format"])
     assert table["holds"].str.len().min() > 20
     from cpnet_lab import recordings
