@@ -69,8 +69,11 @@ camera, noise, JSON layout) and this one (noise draws, acceptance, writing files
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import json
+import pickle
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Sequence
@@ -247,8 +250,8 @@ def simulate_reach(pattern, seed: int = 0, name: str = "reach", target=DEFAULT_T
     if isinstance(accept_options, (str, dict)) or not all(isinstance(o, dict) for o in accept_options):
         raise InputError(f"accept_options must be a sequence of option dicts, got {accept_options!r}")
     rng = make_rng(seed)
-    plan = plan_reach(bits, target=target, duration=duration, placement=placement,
-                      pipeline_options=pipeline_options, **plan_options)
+    plan = _planned(bits, target=target, duration=duration, placement=placement,
+                    pipeline_options=pipeline_options, **plan_options)
     if check_reachability:
         sample = plan.wrist[::3]
         reachable = arm_reachable(sample)
@@ -276,6 +279,31 @@ def simulate_reach(pattern, seed: int = 0, name: str = "reach", target=DEFAULT_T
                                   placement)
     raise InputError(f"pattern {code}: no recording in {max_attempts} noise draws (seed {seed}) encodes "
                      "back to the pattern; lower the noise or raise margin")
+
+
+#: Noise-free plans already made in this process: :func:`plan_reach` is a pure function of its
+#: arguments, and the same code is often simulated with several seeds (several subjects, the
+#: same pattern in two recording sets); bounded, oldest dropped first.
+_PLANS: "OrderedDict[bytes, ReachPlan]" = OrderedDict()
+_PLANS_KEPT = 64
+
+
+def _planned(bits, **arguments) -> ReachPlan:
+    """:func:`plan_reach` of ``bits`` with ``arguments``, remembered for the last :data:`_PLANS_KEPT` calls.
+
+    The caller gets its own copy, so changing a returned plan never changes a later one.
+    """
+    try:
+        key = pickle.dumps((np.asarray(bits).tolist(), sorted(arguments.items(), key=lambda kv: kv[0])),
+                           protocol=pickle.HIGHEST_PROTOCOL)
+    except (pickle.PicklingError, TypeError, AttributeError):
+        return plan_reach(bits, **arguments)            # an argument that cannot be a key: plan afresh
+    if key not in _PLANS:
+        _PLANS[key] = plan_reach(bits, **arguments)
+        while len(_PLANS) > _PLANS_KEPT:
+            _PLANS.popitem(last=False)
+    _PLANS.move_to_end(key)
+    return copy.deepcopy(_PLANS[key])
 
 
 def _refuse_raw(path: Path, allow_raw: bool) -> None:
