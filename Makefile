@@ -1,5 +1,6 @@
 # cpnet_lab — the project's vocabulary.  See README.md.
 #   make reproduce     rerun every notebook in order, regenerate figures/ and data/derived/
+#   make book          the executed notebooks as a static HTML book in build/book/ (offline)
 #   make test          unit tests, then every notebook under nbmake (says whether browser tests ran)
 #   make lab           JupyterLab on notebooks/ (token authentication on, figures inline)
 #   make browser-test  the notebooks in JupyterLab in a real Chromium (tests/browser/, a few minutes)
@@ -47,12 +48,14 @@ PIP_VERSION := 24.3.1
 NOTEBOOKS := $(sort $(wildcard notebooks/[0-9][0-9]_*.ipynb))
 export PYTHONHASHSEED := 0
 # The non-interactive backend only where nothing is looked at; `make lab` kernels get the
-# inline backend, so figures show in JupyterLab.
-unit notebooks reproduce figures bench raw-data: export MPLBACKEND := Agg
+# inline backend, so figures show in JupyterLab, and so do the executed copies of `make reproduce`
+# (build/executed/, which `make book` renders).
+unit notebooks figures bench raw-data: export MPLBACKEND := Agg
 INLINE_BACKEND := module://matplotlib_inline.backend_inline
+reproduce book: export MPLBACKEND := $(INLINE_BACKEND)
 CHROMIUM ?= /usr/bin/chromium
 
-.PHONY: venv test unit notebooks reproduce lab bench check-figures raw-data clean git-filters \
+.PHONY: venv test unit notebooks reproduce book lab bench check-figures raw-data clean git-filters \
         browser-test browser-notice figures lock which-python supported-pythons
 
 venv: $(STAMP)
@@ -109,11 +112,27 @@ browser-test: $(STAMP)
 notebooks: $(STAMP)
 	$(BIN)/python -m pytest --nbmake --nbmake-timeout=1200 $(NOTEBOOKS)
 
+EXECUTE := --to notebook --execute --ExecutePreprocessor.timeout=1200 --output-dir build/executed
 reproduce: $(STAMP)
 	@mkdir -p build/executed
-	$(BIN)/jupyter nbconvert --to notebook --execute --ExecutePreprocessor.timeout=1200 \
-	    --output-dir build/executed $(NOTEBOOKS)
+	$(BIN)/jupyter nbconvert $(EXECUTE) $(NOTEBOOKS)
 	@echo "Executed copies are in build/executed/; figures are in figures/."
+
+# The book: Sphinx (myst-nb, sphinx-book-theme), the `book` extra, installed into the venv on first
+# use (its pins are the lines of environment.txt marked extra == "book").  Renders the executed
+# copies of `make reproduce`; a notebook without one, or changed since, is executed first (alone).
+BOOK_STAMP := $(VENV)/.cpnet_lab-book-installed-$(PYVER)
+EXECUTED := $(patsubst notebooks/%,build/executed/%,$(NOTEBOOKS))
+$(BOOK_STAMP): $(STAMP)
+	sed -n -e 's/ *; *extra == "book" *$$//p' -e 's/ and extra == "book" *$$//p' environment.txt \
+	    > $(VENV)/book-requirements.txt
+	$(BIN)/python -m pip install --quiet -r $(VENV)/book-requirements.txt
+	@touch $(BOOK_STAMP)
+build/executed/%.ipynb: notebooks/%.ipynb | $(STAMP)
+	@mkdir -p build/executed
+	$(BIN)/jupyter nbconvert $(EXECUTE) $<
+book: $(BOOK_STAMP) $(EXECUTED)
+	$(BIN)/python -m cpnet_lab.book build
 
 check-figures:
 	@changed=$$(git status --porcelain -- figures data/derived); \

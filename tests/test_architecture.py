@@ -12,7 +12,8 @@ import pytest
 import cpnet_lab
 
 PACKAGE = Path(cpnet_lab.__file__).parent
-SUPPORT = {"paths", "figures", "rng", "errors", "errata", "series", "notebook_conventions", "_checks",
+SUPPORT = {"paths", "figures", "rng", "errors", "errata", "series", "notebook_conventions", "_checks", "book",
+           "book_pages", "book_check",
            "__main__"}
 MAX_LINES = 700
 

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The book: `make book` renders the executed notebooks into build/book/ (executing any that
+# `make reproduce` has not), then the build is checked: every page present, every local link and
+# image resolving inside the book, nothing fetched from the network, no widget placeholder, no local
+# path (python -m cpnet_lab.book check); the builder's unit tests; and each page opened from disk in
+# Chromium, every image loaded, with screenshots of the landing page and notebooks 04 and 06 in
+# build/browser/ (tests/browser/test_book.py).  Installs Debian's chromium when it is missing.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+CHROMIUM="${CHROMIUM:-/usr/bin/chromium}"
+if [ ! -x "$CHROMIUM" ]; then
+    echo "Chromium missing at $CHROMIUM: installing Debian's chromium"
+    if [ "$(id -u)" -eq 0 ]; then SUDO=; else SUDO=sudo; fi
+    $SUDO apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq chromium
+    CHROMIUM=/usr/bin/chromium
+fi
+python="${VENV:-.venv}/bin/python"
+start=$SECONDS
+make book
+echo "make book finished in $((SECONDS - start)) s"
+"$python" -m cpnet_lab.book check
+"$python" -m pytest tests/test_book.py -q -p no:cacheprovider
+mkdir -p build/browser
+env -u MPLBACKEND CPNET_LAB_BROWSER=1 CPNET_LAB_CHROMIUM="$CHROMIUM" \
+    "$python" -m pytest tests/browser/test_book.py -p no:cacheprovider -v
+echo "book check passed: build/book/index.html; screenshots build/browser/book_*.png"
