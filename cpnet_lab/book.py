@@ -285,6 +285,8 @@ _CSS = """\
 .cpnet-widget-panels { font-size: 0.85em; max-height: 22em; overflow: auto; }
 .cpnet-footer p { margin: 0.2em 0; font-size: 0.85em; }
 img.cpnet-math { vertical-align: middle; height: 1.15em; }
+figure.cpnet-gallery { display: inline-block; width: 48%; margin: 0 1% 1.5em 0; vertical-align: top; }
+figure.cpnet-gallery figcaption { font-size: 0.85em; }
 div.cpnet-math img.cpnet-math { height: 1.6em; }
 """
 

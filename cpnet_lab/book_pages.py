@@ -77,7 +77,9 @@ def errata_page(table) -> str:
     Returns
     -------
     str
-        MyST markdown with a ``list-table`` per kind, every text shown literally.
+        MyST markdown, a section per kind: a ``list-table`` of its entries
+        (key, where, module), each key linking to the entry below it with the
+        paper's text, cpnet_lab's and why; every text shown literally.
 
     Examples
     --------
@@ -99,13 +101,16 @@ def errata_page(table) -> str:
     for kind in kinds:
         rows = table[table["kind"] == kind]
         lines += [f"## {titles.get(kind, kind.capitalize())}", "",
-                  "```{list-table}", ":header-rows: 1", ":widths: 14 10 25 25 26", "",
-                  "* - entry", "  - where", "  - the paper", "  - cpnet_lab", "  - why"]
+                  "```{list-table}", ":header-rows: 1", ":widths: 45 25 30", "",
+                  "* - entry", "  - where", "  - module"]
         for key, row in rows.iterrows():
-            lines += [f"* - `{key}` ({_md_escape(row['module'])})", f"  - {_md_escape(row['where'])}",
-                      f"  - {_md_escape(row['paper'])}", f"  - {_md_escape(row['ours'])}",
-                      f"  - {_md_escape(row['why'])}"]
+            lines += [f"* - {{ref}}`{key} <errata-{key}>`", f"  - {_md_escape(row['where'])}",
+                      f"  - `{row['module']}`"]
         lines += ["```", ""]
+        for key, row in rows.iterrows():
+            lines += [f"(errata-{key})=", f"**`{key}`** — {_md_escape(row['where'])} (`{row['module']}`)", "",
+                      f"- **the paper:** {_md_escape(row['paper'])}", f"- **cpnet_lab:** {_md_escape(row['ours'])}",
+                      f"- **why:** {_md_escape(row['why'])}", ""]
     return "\n".join(lines)
 
 
@@ -140,7 +145,7 @@ def gallery_page(figures: list[str], captions: dict[str, str], made_in: dict[str
         stem = Path(name).stem
         caption = _md_escape(captions.get(stem, stem.replace("_", " ")))
         source = f" — made by {{doc}}`/{made_in[name]}`" if name in made_in else ""
-        lines += [f"```{{figure}} figures/{name}", f":alt: {stem}", ":width: 100%", "",
+        lines += [f"```{{figure}} figures/{name}", f":alt: {stem}", ":width: 100%", ":figclass: cpnet-gallery", "",
                   f"{caption} (`{name}`){source}", "```", ""]
     return "\n".join(lines)
 

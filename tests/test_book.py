@@ -180,6 +180,7 @@ def test_errata_page_is_the_package_table():
     assert f"{counts['erratum']} errata, {counts['interpretation']} interpretations" in page
     assert all(f"`{key}`" in page for key in table.index)
     assert page.count("```{list-table}") == table["kind"].nunique()
+    assert all(f"(errata-{key})=" in page and f"<errata-{key}>" in page for key in table.index)
 
 
 def test_errata_page_shows_markup_characters_literally():
@@ -187,7 +188,7 @@ def test_errata_page_shows_markup_characters_literally():
                            "paper": "a | b *c* T_{n-1}", "ours": "<b>", "why": "x\ny"}],
                          index=pd.Index(["k"], name="key"))
     page = book_pages.errata_page(table)
-    assert r"a \| b \*c\* T\_\{n\-1\}" in page and r"\<b\>" in page and "  - x y" in page
+    assert r"a \| b \*c\* T\_\{n\-1\}" in page and r"\<b\>" in page and "- **why:** x y" in page
 
 
 def test_gallery_and_citation_pages():

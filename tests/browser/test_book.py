@@ -99,8 +99,9 @@ def test_notebook_04_shows_the_explorer_as_a_picture(book, browser_context):
     page = _open(browser_context, "notebooks/04_cpnet_structure_learning.html", fetched)
     try:
         note = page.locator(".cpnet-widget-note").first
-        note.scroll_into_view_if_needed()
-        page.mouse.wheel(0, -450)
+        page.evaluate("""() => document.querySelector('.cpnet-widget-note').closest('.cell')
+            .querySelector('.cell_output img').scrollIntoView({block: 'start'})""")
+        page.mouse.wheel(0, -120)
         page.wait_for_timeout(300)
         page.screenshot(path=str(SHOTS / "book_04.png"))
         text = note.inner_text()
