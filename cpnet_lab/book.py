@@ -284,10 +284,9 @@ _CSS = """\
 .cpnet-widget-note { font-style: italic; color: var(--pst-color-text-muted); }
 .cpnet-widget-panels { font-size: 0.85em; max-height: 22em; overflow: auto; }
 .cpnet-footer p { margin: 0.2em 0; font-size: 0.85em; }
-img.cpnet-math { vertical-align: middle; height: 1.15em; }
+div.cpnet-math { text-align: center; margin: 1em 0; font-size: 1.3em; }
 figure.cpnet-gallery { display: inline-block; width: 48%; margin: 0 1% 1.5em 0; vertical-align: top; }
 figure.cpnet-gallery figcaption { font-size: 0.85em; }
-div.cpnet-math img.cpnet-math { height: 1.6em; }
 """
 
 _FOOTER = """\
@@ -321,18 +320,28 @@ def _conf(context: dict) -> str:
 
 
 def _math_image(latex: str, display: bool) -> str:
-    """``<img>`` of a TeX formula drawn by matplotlib's mathtext (SVG, inline data): no MathJax, offline."""
+    """``<img>`` of a TeX formula drawn by matplotlib's mathtext (SVG, inline data): no MathJax, offline.
+
+    Drawn at 10 pt, so 10 pt of the picture are 1 em of the page; its baseline sits on the text's.
+    """
     import matplotlib
     from matplotlib import mathtext
+    from matplotlib.font_manager import FontProperties
 
     buffer = io.BytesIO()
     try:
         with matplotlib.rc_context({"svg.hashsalt": "cpnet_lab", "svg.fonttype": "path"}):
-            mathtext.math_to_image(f"${latex}$", buffer, format="svg")
+            depth = mathtext.math_to_image(f"${latex}$", buffer, prop=FontProperties(size=10), dpi=72,
+                                           format="svg")
     except ValueError:
         return f"<code>{html.escape(latex)}</code>"
-    data = base64.b64encode(buffer.getvalue()).decode("ascii")
-    img = f'<img class="cpnet-math" alt="{html.escape(latex)}" src="data:image/svg+xml;base64,{data}">'
+    svg = buffer.getvalue()
+    height = re.search(rb'height="([\d.]+)pt"', svg)
+    size = f"height: {float(height.group(1)) / 10:.3f}em; " if height else ""
+    style = f"{size}vertical-align: -{(depth or 0) / 10:.3f}em"
+    data = base64.b64encode(svg).decode("ascii")
+    img = (f'<img class="cpnet-math" alt="{html.escape(latex)}" style="{style}" '
+           f'src="data:image/svg+xml;base64,{data}">')
     return f'<div class="cpnet-math">{img}</div>' if display else img
 
 
