@@ -241,6 +241,16 @@ def prepare_notebook(executed: Path, root: Path | None = None) -> dict:
         When the file is not a readable notebook, or it exports figures but
         shows none (executed with a non-inline matplotlib backend: rerun
         ``make reproduce``).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> nb = {"metadata": {}, "cells": [{"cell_type": "code", "source": "1", "metadata": {}, "outputs": []}]}
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = Path(tmp) / "01_x.ipynb"
+    ...     _ = path.write_text(json.dumps(nb))
+    ...     prepare_notebook(path)["cells"][0]["metadata"]["tags"]
+    ['hide-input']
     """
     root = Path(root or paths.project_root())
     executed = Path(executed)
@@ -384,6 +394,11 @@ def prepare_sources(source: Path, executed: Path, root: Path | None = None) -> l
     CpnetLabError
         When a notebook has no executed copy, or ``source`` is a folder this
         function did not make.
+
+    Examples
+    --------
+    >>> prepare_sources(paths.build_dir() / "book-src", paths.build_dir() / "executed")[:2]  # doctest: +SKIP
+    ['index', 'notebooks/00_overview']
     """
     from cpnet_lab import errata
     from cpnet_lab.series import PAPER_FIGURES
@@ -471,6 +486,14 @@ def build(out: Path | None = None, executed: Path | None = None, source: Path | 
     CpnetLabError
         When the sources cannot be prepared, Sphinx reports a warning or an
         error, or :func:`check` finds a problem in the built pages.
+
+    Examples
+    --------
+    With the book extra installed and the executed copies in ``build/executed/``:
+
+    >>> built = build()  # doctest: +SKIP
+    >>> built.out.name, built.pages[-3:]  # doctest: +SKIP
+    ('book', ['errata', 'gallery', 'citation'])
     """
     from sphinx.cmd.build import build_main
 
@@ -494,7 +517,19 @@ def build(out: Path | None = None, executed: Path | None = None, source: Path | 
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m cpnet_lab.book build|check``: build the book, or check a built one."""
+    """``python -m cpnet_lab.book build|check``: build the book, or check a built one.
+
+    Options ``--out`` (default ``build/book``) and ``--executed`` (default
+    ``build/executed``).  Returns the exit status: 0, or 1 with the problems
+    (or the error) printed.
+
+    Examples
+    --------
+    >>> main(["check", "--out", "no-such-book"])  # doctest: +ELLIPSIS
+    missing page index.html
+    ...
+    1
+    """
     parser = argparse.ArgumentParser(prog="python -m cpnet_lab.book", description=__doc__.splitlines()[0])
     parser.add_argument("command", choices=["build", "check"])
     parser.add_argument("--out", type=Path, help="the book's folder (default build/book)")
