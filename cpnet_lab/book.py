@@ -294,7 +294,21 @@ _CSS = """\
 .cpnet-widget-note { font-style: italic; color: var(--pst-color-text-muted); }
 .cpnet-widget-panels { font-size: 0.85em; max-height: 22em; overflow: auto; }
 .cpnet-footer p { margin: 0.2em 0; font-size: 0.85em; }
-div.cpnet-math { text-align: center; margin: 1em 0; font-size: 1.3em; }
+div.cpnet-math { text-align: center; margin: 1em 0; font-size: 1.2em; overflow-x: auto; }
+table.cpnet-matrix { display: inline-table; vertical-align: middle; width: auto; margin: 0 0.2em;
+                     border-collapse: separate; border-spacing: 0; }
+table.cpnet-matrix tr, table.cpnet-matrix td { background: none !important; border: none; }
+table.cpnet-matrix td { padding: 0.15em 0.45em; text-align: center; }
+table.cpnet-matrix td.cpnet-bracket { width: 0.3em; padding: 0; border: 1.5px solid currentColor; }
+table.cpnet-matrix td.cpnet-bracket.left { border-right: none; }
+table.cpnet-matrix td.cpnet-bracket.right { border-left: none; }
+table.cpnet-matrix.round td.cpnet-bracket.left { border-radius: 0.6em 0 0 0.6em; }
+table.cpnet-matrix.round td.cpnet-bracket.right { border-radius: 0 0.6em 0.6em 0; }
+table.cpnet-matrix.none td.cpnet-bracket { border: none; }
+.cell_output table.dataframe { font-size: 0.8em; width: max-content; max-width: none; }
+.cell_output table.dataframe td, .cell_output table.dataframe th { padding: 0.2em 0.5em; max-width: 32em; }
+section#gallery table { table-layout: fixed; width: 100%; }
+section#gallery td img { width: 100%; height: auto; }
 figure.cpnet-gallery { display: inline-block; width: 48%; margin: 0 1% 1.5em 0; vertical-align: top; }
 figure.cpnet-gallery figcaption { font-size: 0.85em; }
 """
@@ -329,30 +343,64 @@ def _conf(context: dict) -> str:
             + "".join(f"{k} = {v!r}\n" for k, v in settings.items()))
 
 
-def _math_image(latex: str, display: bool) -> str:
+_MATRIX = re.compile(r"\\begin\{([bp]?matrix)\}(.*?)\\end\{\1\}", re.S)
+
+
+def _math_image(latex: str) -> str:
     """``<img>`` of a TeX formula drawn by matplotlib's mathtext (SVG, inline data): no MathJax, offline.
 
     Drawn at 10 pt, so 10 pt of the picture are 1 em of the page; its baseline sits on the text's.
+    A formula mathtext cannot draw is shown as its TeX source.
     """
     import matplotlib
     from matplotlib import mathtext
     from matplotlib.font_manager import FontProperties
 
+    latex = " ".join(latex.split())
+    if not latex:
+        return ""
     buffer = io.BytesIO()
     try:
         with matplotlib.rc_context({"svg.hashsalt": "cpnet_lab", "svg.fonttype": "path"}):
             depth = mathtext.math_to_image(f"${latex}$", buffer, prop=FontProperties(size=10), dpi=72,
                                            format="svg")
     except ValueError:
-        return f"<code>{html.escape(latex)}</code>"
+        return f'<code class="cpnet-tex">{html.escape(latex)}</code>'
     svg = buffer.getvalue()
     height = re.search(rb'height="([\d.]+)pt"', svg)
     size = f"height: {float(height.group(1)) / 10:.3f}em; " if height else ""
     style = f"{size}vertical-align: -{(depth or 0) / 10:.3f}em"
     data = base64.b64encode(svg).decode("ascii")
-    img = (f'<img class="cpnet-math" alt="{html.escape(latex)}" style="{style}" '
-           f'src="data:image/svg+xml;base64,{data}">')
-    return f'<div class="cpnet-math">{img}</div>' if display else img
+    return (f'<img class="cpnet-math" alt="{html.escape(latex)}" style="{style}" '
+            f'src="data:image/svg+xml;base64,{data}">')
+
+
+def _matrix_html(kind: str, body: str) -> str:
+    """A TeX matrix as an HTML table of mathtext cells between brackets (mathtext has no arrays)."""
+    rows = [[_math_image(cell) for cell in row.split("&")] for row in re.split(r"\\\\", body) if row.strip()]
+    width = max(len(r) for r in rows)
+    shape = "round" if kind == "pmatrix" else "square" if kind == "bmatrix" else "none"
+    lines = []
+    for k, row in enumerate(rows):
+        cells = "".join(f"<td>{c}</td>" for c in row + [""] * (width - len(row)))
+        if k == 0:
+            side = f'<td class="cpnet-bracket" rowspan="{len(rows)}"></td>'
+            cells = side.replace("cpnet-bracket", "cpnet-bracket left") + cells + side.replace(
+                "cpnet-bracket", "cpnet-bracket right")
+        lines.append(f"<tr>{cells}</tr>")
+    return f'<table class="cpnet-matrix {shape}">{"".join(lines)}</table>'
+
+
+def _math_html(latex: str, display: bool) -> str:
+    """A formula for the page: mathtext pictures, and matrices of a displayed formula as tables."""
+    if not display:
+        return _math_image(latex)
+    parts, start = [], 0
+    for match in _MATRIX.finditer(latex):
+        parts += [_math_image(latex[start:match.start()]), _matrix_html(match.group(1), match.group(2))]
+        start = match.end()
+    parts.append(_math_image(latex[start:]))
+    return f'<div class="cpnet-math">{"".join(parts)}</div>'
 
 
 def setup(app):
@@ -360,11 +408,11 @@ def setup(app):
     from docutils import nodes
 
     def inline(self, node):
-        self.body.append(_math_image(node.astext(), False))
+        self.body.append(_math_html(node.astext(), False))
         raise nodes.SkipNode
 
     def block(self, node):
-        self.body.append(_math_image(node.astext(), True))
+        self.body.append(_math_html(node.astext(), True))
         raise nodes.SkipNode
 
     app.add_html_math_renderer("cpnet_mathtext", (inline, None), (block, None))

@@ -361,3 +361,14 @@ def test_a_small_book_builds_with_its_widget_as_a_picture(tmp_path):
     assert book_check.check(out, built.pages, root) == []
     with pytest.raises(CpnetLabError, match="not made by cpnet_lab.book"):
         book.prepare_sources(root / "notebooks", root / "build" / "executed", root)
+
+
+# ------------------------------------------------------------------ formulas without MathJax
+def test_formulas_are_mathtext_pictures_and_matrices_tables():
+    inline = book._math_html(r"T_{end} = T_1^0 T_2^1", False)
+    assert inline.startswith('<img class="cpnet-math" alt="T_{end} = T_1^0 T_2^1"')
+    assert "data:image/svg+xml;base64," in inline and "vertical-align: -" in inline
+    shown = book._math_html("T = \\begin{bmatrix} \\cos\\theta_n & -\\sin\\theta_n \\\\ 0 & 1\\end{bmatrix}", True)
+    assert shown.startswith('<div class="cpnet-math"><img') and '<table class="cpnet-matrix square">' in shown
+    assert shown.count("<tr>") == 2 and shown.count('alt="') == 5           # "T =" and four cells
+    assert book._math_html(r"\frac{a}{\undefinedmacro}", False).startswith('<code class="cpnet-tex">')
