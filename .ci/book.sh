@@ -20,7 +20,7 @@ start=$SECONDS
 make book
 echo "make book finished in $((SECONDS - start)) s"
 "$python" -m cpnet_lab.book check
-"$python" -m pytest tests/test_book.py -q -p no:cacheprovider
+"$python" -m pytest tests/test_book_builder.py -q -p no:cacheprovider
 mkdir -p build/browser
 env -u MPLBACKEND CPNET_LAB_BROWSER=1 CPNET_LAB_CHROMIUM="$CHROMIUM" \
     "$python" -m pytest tests/browser/test_book.py -p no:cacheprovider -v

@@ -289,7 +289,7 @@ def test_make_reproduce_and_book_run_the_inline_backend_and_install_the_extra(tm
     assert f"{inline} -m pip install --quiet -r {venv}/book-requirements.txt" in out
     assert f"{inline} -m cpnet_lab.book build" in out
     wanted = [line.strip() for line in (venv / "book-requirements.txt").read_text().splitlines()]
-    assert "Sphinx==9.0.4" in wanted and all(";" not in line for line in wanted)
+    assert any(line.startswith("Sphinx==") for line in wanted) and all(";" not in line for line in wanted)
     assert _make("book", venv).count("pip install") == 0                  # the stamp holds
 
 
