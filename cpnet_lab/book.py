@@ -112,7 +112,12 @@ def _walk(model_id: str, state: dict, found: dict, seen: set):
     elif "Slider" in name:
         found["sliders"].append(f"{values.get('description', '')} = {values.get('value')}".strip(" ="))
     elif name == "OutputModel":
-        found["outputs"].extend(o for o in values.get("outputs", []) if WIDGET_VIEW not in o.get("data", {}))
+        for output in values.get("outputs", []):
+            view = output.get("data", {}).get(WIDGET_VIEW)
+            if view is None:
+                found["outputs"].append(output)
+            else:
+                _walk(view.get("model_id", ""), state, found, seen)
     for child in _model_ids(values.get("children", [])):
         _walk(child, state, found, seen)
 

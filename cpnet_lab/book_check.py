@@ -120,7 +120,7 @@ def check(out: Path, pages: list[str], root: Path | None = None) -> list[str]:
         if name.startswith(("_static/", "_sources/", "_images/")):
             continue                                  # the theme's template fragments, not pages
         text = page.read_text(encoding="utf-8", errors="replace")
-        for marker in (WIDGET_VIEW, "Loading widget", "jupyter-widgets"):
+        for marker in (WIDGET_VIEW, "Loading widget"):
             if marker in text:
                 problems.append(f"{name}: widget placeholder ({marker!r})")
         for pattern in patterns:

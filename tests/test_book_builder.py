@@ -88,15 +88,22 @@ def test_explorer_view_becomes_its_picture_readout_and_one_note():
     assert "widgets" in nb["metadata"] and nb["cells"][0]["outputs"][1] == _view("root")   # input untouched
 
 
-def test_widget_without_sliders_says_to_use_it_and_keeps_output_widget_contents():
+def test_output_widget_contents_and_nested_views_are_kept_and_a_widget_without_sliders_is_to_be_used():
     state = {"box": {"model_name": "VBoxModel", "state": {"children": ["IPY_MODEL_out", "IPY_MODEL_lab"]}},
              "out": {"model_name": "OutputModel", "state": {"outputs": [
-                 {"output_type": "display_data", "metadata": {}, "data": {"image/png": PNG}}]}},
+                 {"output_type": "display_data", "metadata": {}, "data": {"image/png": PNG}},
+                 {"output_type": "display_data", "metadata": {}, "data": {book.WIDGET_VIEW: {"model_id": "s"}}}]}},
+             "s": {"model_name": "IntSliderModel", "state": {"description": "pair", "value": 3}},
              "lab": {"model_name": "LabelModel", "state": {"value": "judge <these> two"}}}
     outputs = book.static_widgets(_nb([_code("w", [_view("box")])], state))["cells"][0]["outputs"]
     assert outputs[0]["data"] == {"image/png": PNG}
     assert "judge &lt;these&gt; two" in outputs[1]["data"]["text/html"]
-    assert outputs[-1]["data"]["text/plain"].endswith("run this notebook in JupyterLab to use the widget.")
+    assert outputs[-1]["data"]["text/plain"] == ("The widget's last state (pair = 3), as a static picture: "
+                                                 "run this notebook in JupyterLab to move the sliders.")
+    assert book.WIDGET_VIEW not in json.dumps(outputs)
+    buttons = {"b": {"model_name": "ButtonModel", "state": {"description": "A is more human-like"}}}
+    note = book.static_widgets(_nb([_code("w", [_view("b")])], buttons))["cells"][0]["outputs"][-1]
+    assert note["data"]["text/plain"].endswith("run this notebook in JupyterLab to use the widget.")
 
 
 def test_widget_view_without_saved_state_is_an_error_naming_the_cell():
