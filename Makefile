@@ -1,9 +1,9 @@
 # cpnet_lab — the project's vocabulary.  See README.md.
 #   make reproduce     rerun every notebook in order, regenerate figures/ and data/derived/
-#   make book          the executed notebooks as a static HTML book in build/book/ (offline)
 #   make test          unit tests, then every notebook under nbmake (says whether browser tests ran)
 #   make lab           JupyterLab on notebooks/ (token authentication on, figures inline)
 #   make browser-test  the notebooks in JupyterLab in a real Chromium (tests/browser/, a few minutes)
+#   make book          the executed notebooks as a static HTML book in build/book/ (offline)
 #   make figures ALPHA1=0.3 ALPHA2=0.8   notebook 04 at other thresholds; stamped files in build/figures/
 #   make bench         run benchmarks/, appending results to benchmarks/RESULTS.md
 #   make lock          re-resolve environment.txt on every supported Python (needs all of them)
@@ -48,14 +48,12 @@ PIP_VERSION := 24.3.1
 NOTEBOOKS := $(sort $(wildcard notebooks/[0-9][0-9]_*.ipynb))
 export PYTHONHASHSEED := 0
 # The non-interactive backend only where nothing is looked at; `make lab` kernels get the
-# inline backend, so figures show in JupyterLab, and so do the executed copies of `make reproduce`
-# (build/executed/, which `make book` renders).
-unit notebooks figures bench raw-data: export MPLBACKEND := Agg
+# inline backend, so figures show in JupyterLab.
+unit notebooks reproduce figures bench raw-data: export MPLBACKEND := Agg
 INLINE_BACKEND := module://matplotlib_inline.backend_inline
-reproduce book: export MPLBACKEND := $(INLINE_BACKEND)
 CHROMIUM ?= /usr/bin/chromium
 
-.PHONY: venv test unit notebooks reproduce book lab bench check-figures raw-data clean git-filters \
+.PHONY: venv test unit notebooks reproduce lab bench check-figures raw-data clean git-filters \
         browser-test browser-notice figures lock which-python supported-pythons
 
 venv: $(STAMP)
@@ -121,6 +119,10 @@ reproduce: $(STAMP)
 # The book: Sphinx (myst-nb, sphinx-book-theme), the `book` extra, installed into the venv on first
 # use (its pins are the lines of environment.txt marked extra == "book").  Renders the executed
 # copies of `make reproduce`; a notebook without one, or changed since, is executed first (alone).
+# The executed copies are looked at, so their kernels get the inline backend (this assignment,
+# after the Agg one above, wins for reproduce): they carry the figures the book shows.
+.PHONY: book
+reproduce book: export MPLBACKEND := $(INLINE_BACKEND)
 BOOK_STAMP := $(VENV)/.cpnet_lab-book-installed-$(PYVER)
 EXECUTED := $(patsubst notebooks/%,build/executed/%,$(NOTEBOOKS))
 $(BOOK_STAMP): $(STAMP)

@@ -12,10 +12,10 @@ import pytest
 import cpnet_lab
 
 PACKAGE = Path(cpnet_lab.__file__).parent
-SUPPORT = {"paths", "figures", "rng", "errors", "errata", "series", "notebook_conventions", "_checks", "book",
-           "book_pages", "book_check",
+SUPPORT = {"paths", "figures", "rng", "errors", "errata", "series", "notebook_conventions", "_checks",
            "__main__"}
 MAX_LINES = 700
+SUPPORT |= {"book", "book_pages", "book_check"}           # make book: the series as a static book
 
 
 def _modules():
