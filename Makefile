@@ -4,6 +4,7 @@
 #   make test-full     the tests marked slow (exhaustive sweeps, regenerating data/raw): CI runs them after make test
 #   make lab           JupyterLab on notebooks/ (token authentication on, figures inline)
 #   make browser-test  the notebooks in JupyterLab in a real Chromium (tests/browser/, a few minutes)
+#   make book          the executed notebooks as a static HTML book in build/book/ (offline)
 #   make figures ALPHA1=0.3 ALPHA2=0.8   notebook 04 at other thresholds; stamped files in build/figures/
 #   make bench         run benchmarks/, appending results to benchmarks/RESULTS.md
 #   make study         the paper's study on examples/study/ (results in examples/study/results/)
@@ -118,11 +119,31 @@ browser-test: $(STAMP)
 notebooks: $(STAMP)
 	$(BIN)/python -m pytest --nbmake --nbmake-timeout=1200 $(XDIST) $(NOTEBOOKS)
 
+EXECUTE := --to notebook --execute --ExecutePreprocessor.timeout=1200 --output-dir build/executed
 reproduce: $(STAMP)
 	@mkdir -p build/executed
-	$(BIN)/jupyter nbconvert --to notebook --execute --ExecutePreprocessor.timeout=1200 \
-	    --output-dir build/executed $(NOTEBOOKS)
+	$(BIN)/jupyter nbconvert $(EXECUTE) $(NOTEBOOKS)
 	@echo "Executed copies are in build/executed/; figures are in figures/."
+
+# The book: Sphinx (myst-nb, sphinx-book-theme), the `book` extra, installed into the venv on first
+# use (its pins are the lines of environment.txt marked extra == "book").  Renders the executed
+# copies of `make reproduce`; a notebook without one, or changed since, is executed first (alone).
+# The executed copies are looked at, so their kernels get the inline backend (this assignment,
+# after the Agg one above, wins for reproduce): they carry the figures the book shows.
+.PHONY: book
+reproduce book: export MPLBACKEND := $(INLINE_BACKEND)
+BOOK_STAMP := $(VENV)/.cpnet_lab-book-installed-$(PYVER)
+EXECUTED := $(patsubst notebooks/%,build/executed/%,$(NOTEBOOKS))
+$(BOOK_STAMP): $(STAMP)
+	sed -n -e 's/ *; *extra == "book" *$$//p' -e 's/ and extra == "book" *$$//p' environment.txt \
+	    > $(VENV)/book-requirements.txt
+	$(BIN)/python -m pip install --quiet -r $(VENV)/book-requirements.txt
+	@touch $(BOOK_STAMP)
+build/executed/%.ipynb: notebooks/%.ipynb | $(STAMP)
+	@mkdir -p build/executed
+	$(BIN)/jupyter nbconvert $(EXECUTE) $<
+book: $(BOOK_STAMP) $(EXECUTED)
+	$(BIN)/python -m cpnet_lab.book build
 
 check-figures:
 	@$(BIN)/python -m cpnet_lab.artifacts check figures data/derived
