@@ -90,6 +90,7 @@ def test_dominates_matches_brute_force_mixed_domains(net):
     check_all_pairs(net)
 
 
+@pytest.mark.slow
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(acyclic_nets(min_variables=2, max_variables=6, min_domain=2, max_domain=2, value_kind="int",
                     max_outcomes=64))
@@ -97,7 +98,7 @@ def test_dominates_matches_brute_force_binary(net):
     check_all_pairs(net)
 
 
-@pytest.mark.parametrize("seed", [1, 2])
+@pytest.mark.parametrize("seed", [1, pytest.param(2, marks=pytest.mark.slow)])
 def test_dominates_matches_brute_force_eight_binary_variables(seed):
     net = random_cpnet(8, max_parents=3, seed=seed)
     check_all_pairs(net)
@@ -224,7 +225,7 @@ def test_decomposed_dominance_matches_brute_force(a, b):
             assert (better in betters) == (weak and strict)
 
 
-@pytest.mark.parametrize("seed", [3, 4])
+@pytest.mark.parametrize("seed", [3, pytest.param(4, marks=pytest.mark.slow)])
 def test_twelve_binary_variables_with_independent_roots(seed):
     """A dependent core plus independent roots, n = 12, every pair against brute force."""
     core = random_cpnet(8, max_parents=3, seed=seed)

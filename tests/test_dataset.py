@@ -77,6 +77,7 @@ def _random_db(seed, k=8):
     return PreferenceDatabase.from_ranking([codes[i] for i in order])
 
 
+@pytest.mark.slow
 @settings(max_examples=25, deadline=None)
 @given(st.integers(0, 10_000))
 def test_property_window_equals_check_on_random_sets(seed):
@@ -89,6 +90,7 @@ def test_property_window_equals_check_on_random_sets(seed):
         assert window.contains(a1, a2) == D.check_reproduction(counts, float(a1), float(a2)).ok
 
 
+@pytest.mark.slow
 @settings(max_examples=25, deadline=None)
 @given(st.integers(0, 10_000))
 def test_property_window_on_random_judgments_containing_table1(seed):

@@ -164,6 +164,7 @@ def test_bools_and_numbers_compare_as_parameters():
     assert figures._same(np.arange(3), np.arange(3)) and not figures._same(np.arange(3), [0, 1])
 
 
+@pytest.mark.slow
 def test_papermill_run_at_other_thresholds_leaves_figures_unchanged(tmp_path):
     """Notebook 04 at α2 = 0.8 through papermill: stamped files in build/figures/, figures/ untouched."""
     import subprocess

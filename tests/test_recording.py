@@ -190,6 +190,7 @@ def _streamed(text):
     return document
 
 
+@pytest.mark.slow
 def test_streaming_parser_agrees_with_json_loads_on_cut_and_mutated_documents():
     text = (DATA / "reach_azure.json").read_text()
     rng = make_rng(11)

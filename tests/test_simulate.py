@@ -70,7 +70,7 @@ def test_requested_pattern_is_guaranteed_and_deterministic(code):
 
 
 def test_simulated_document_follows_the_offline_processor_layout(tmp_path):
-    sim = simulate.simulate_reach("111111111", seed=5, name="demo")
+    sim = simulate.simulate_reach("000000111", seed=5, name="demo")      # a brisk code: planned in ~0.2 s
     doc = sim.document
     assert doc["joint_names"] == list(recording.AZURE_JOINT_NAMES)
     tracked = [f for f in doc["frames"] if f["bodies"]]
@@ -142,8 +142,8 @@ def test_write_recordings_checks_names(tmp_path):
         simulate.write_recordings(["111111111"] * 2, ["a", "a"], 0, tmp_path)
     with pytest.raises(InputError, match="letters"):
         simulate.write_recordings(["111111111"], ["../x"], 0, tmp_path)
-    made = simulate.write_recordings(["111111111"], ["t3"], 0, tmp_path)
-    assert (tmp_path / "t3.json").is_file() and made["t3"].pattern == "111111111"
+    made = simulate.write_recordings(["000000111"], ["t1"], 0, tmp_path)
+    assert (tmp_path / "t1.json").is_file() and made["t1"].pattern == "000000111"
 
 
 @pytest.mark.slow
