@@ -48,7 +48,7 @@ _FRONT_DOOR = {
     "forward_kinematics": "arm",
     "solve_ik": "arm",
     "random_cpnet": "cpnet",
-    "learn_consistent_cpnet": "validation",
+    "learn_consistent_cpnet": "learning",
 }
 
 __all__ = ["STAGES", "CpnetLabError", "__version__", *_FRONT_DOOR]

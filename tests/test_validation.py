@@ -6,12 +6,13 @@ import numpy as np
 import pytest
 
 from cpnet_lab import errata
+from cpnet_lab import learning as L
 from cpnet_lab import validation as v
 from cpnet_lab.errors import CPNetError, CpnetLabError, CyclicCPNetError, InputError, LearningError
 
 
 # ---------------------------------------------------------------------- helpers
-def dominance_closure(net: v.TableNet) -> np.ndarray:
+def dominance_closure(net: L.TableNet) -> np.ndarray:
     """Brute force: reach[a, b] is True when outcome code a dominates code b (improving flips b -> a)."""
     n = net.n
     codes = np.arange(2 ** n)
@@ -30,9 +31,9 @@ def code(rows: np.ndarray) -> np.ndarray:
     return rows.astype(np.int64) @ (1 << np.arange(rows.shape[1]))
 
 
-def chain_net() -> v.TableNet:
+def chain_net() -> L.TableNet:
     """A -> B -> C: A prefers 1; B copies A; C prefers the opposite of B."""
-    return v.TableNet(("A", "B", "C"), ((), (0,), (1,)), (np.array([1]), np.array([0, 1]), np.array([1, 0])))
+    return L.TableNet(("A", "B", "C"), ((), (0,), (1,)), (np.array([1]), np.array([0, 1]), np.array([1, 0])))
 
 
 # ---------------------------------------------------------------------- planted nets
@@ -64,16 +65,16 @@ def test_random_cpnet_rejects_impossible_parameters(n, k):
 
 def test_tablenet_dict_round_trip_and_partial_conditions():
     net = v.planted_cpnet(6, 2, seed=3)
-    again = v.TableNet.from_spec(net.to_dict())
+    again = L.TableNet.from_spec(net.to_dict())
     assert again.to_dict() == net.to_dict()
     spec = {"domains": {"A": [0, 1], "B": [0, 1]}, "parents": {"A": [], "B": ["A"]},
             "cpt": {"A": [{"if": {}, "prefer": [0, 1]}], "B": [{"if": {"A": 1}, "prefer": [1, 0]}]}}
-    partial = v.TableNet.from_spec(spec)
+    partial = L.TableNet.from_spec(spec)
     assert partial.tables[1].tolist() == [-1, 1] and not partial.is_complete()
     with pytest.raises(CPNetError):
-        v.TableNet.from_spec({**spec, "domains": {"A": [0, 1, 2], "B": [0, 1]}})
+        L.TableNet.from_spec({**spec, "domains": {"A": [0, 1, 2], "B": [0, 1]}})
     with pytest.raises(CyclicCPNetError, match=r"cycle through \['[AB]', '[AB]'\]"):
-        v.TableNet(("A", "B"), ((1,), (0,)), (np.array([0, 1]), np.array([0, 1]))).order()
+        L.TableNet(("A", "B"), ((1,), (0,)), (np.array([0, 1]), np.array([0, 1]))).order()
 
 
 def test_orient_agrees_with_brute_force_dominance():
@@ -107,7 +108,7 @@ def test_ranking_is_a_linear_extension_of_the_planted_order(extension):
 def test_lexicographic_ranking_meets_the_condition_of_the_consistency_learner():
     net = v.planted_cpnet(8, 2, seed=2)
     comps = v.sample_ranking(net, 20, seed=1, extension="lexicographic")
-    learned = v.learn_consistent_cpnet(comps, max_parents=2, as_cpnet=False)
+    learned = L.learn_consistent_cpnet(comps, max_parents=2, as_cpnet=False)
     assert learned.diagnostics["consistent"] and learned.diagnostics["relaxed_steps"] == 0
 
 
@@ -156,17 +157,17 @@ def test_flip_comparisons_flips_an_exact_fraction_and_leaves_input_alone():
 
 def test_comparisons_copy_and_validate_their_input():
     better = np.array([[1, 0], [0, 1]])
-    comps = v.Comparisons(better, np.array([[0, 0], [0, 0]]), ("A", "B"))
+    comps = L.Comparisons(better, np.array([[0, 0], [0, 0]]), ("A", "B"))
     better[0, 0] = 0
     assert comps.better[0, 0] == 1
     with pytest.raises(ValueError):
         comps.better[0, 0] = 0
     with pytest.raises(InputError, match="itself"):
-        v.Comparisons([[1, 0]], [[1, 0]], ("A", "B"))
+        L.Comparisons([[1, 0]], [[1, 0]], ("A", "B"))
     with pytest.raises(InputError, match="only 0 and 1"):
-        v.Comparisons([[2, 0]], [[1, 0]], ("A", "B"))
+        L.Comparisons([[2, 0]], [[1, 0]], ("A", "B"))
     with pytest.raises(InputError, match="duplicate"):
-        v.Comparisons([[1, 0]], [[0, 0]], ("A", "A"))
+        L.Comparisons([[1, 0]], [[0, 0]], ("A", "A"))
 
 
 # ---------------------------------------------------------------------- metrics
@@ -180,14 +181,14 @@ def test_metrics_of_a_net_against_itself_are_perfect():
 
 def test_shd_precision_recall_on_known_graphs():
     truth = chain_net()                                   # A->B, B->C
-    reversed_edge = v.TableNet(("A", "B", "C"), ((1,), (), (1,)),
+    reversed_edge = L.TableNet(("A", "B", "C"), ((1,), (), (1,)),
                                (np.array([1, 0]), np.array([1]), np.array([1, 0])))
     assert v.structural_hamming_distance(truth, reversed_edge) == 1
     assert v.edge_precision_recall(truth, reversed_edge) == (0.5, 0.5)
-    empty = v.TableNet(("A", "B", "C"), ((), (), ()), (np.array([1]), np.array([1]), np.array([0])))
+    empty = L.TableNet(("A", "B", "C"), ((), (), ()), (np.array([1]), np.array([1]), np.array([0])))
     assert v.structural_hamming_distance(truth, empty) == 2
     assert v.edge_precision_recall(truth, empty) == (1.0, 0.0)
-    extra = v.TableNet(("A", "B", "C"), ((), (0,), (0, 1)),
+    extra = L.TableNet(("A", "B", "C"), ((), (0,), (0, 1)),
                        (np.array([1]), np.array([0, 1]), np.array([1, 1, 0, 0])))
     assert v.structural_hamming_distance(truth, extra) == 1
     assert v.edge_precision_recall(truth, extra) == (2 / 3, 1.0)
@@ -196,14 +197,14 @@ def test_shd_precision_recall_on_known_graphs():
 
 
 def test_cpt_agreement_and_optimum_of_a_reversed_net():
-    truth = v.TableNet(("A", "B", "C"), ((), (), ()), (np.array([1]), np.array([0]), np.array([1])))
-    opposite = v.TableNet(("A", "B", "C"), ((), (), ()), (np.array([0]), np.array([1]), np.array([0])))
+    truth = L.TableNet(("A", "B", "C"), ((), (), ()), (np.array([1]), np.array([0]), np.array([1])))
+    opposite = L.TableNet(("A", "B", "C"), ((), (), ()), (np.array([0]), np.array([1]), np.array([0])))
     assert v.cpt_agreement(truth, opposite) == 0.0
     assert v.optimum_hamming(truth, opposite) == 3
-    missing = v.TableNet(("A", "B", "C"), ((), (), ()), (np.array([1]), np.array([-1]), np.array([1])))
+    missing = L.TableNet(("A", "B", "C"), ((), (), ()), (np.array([1]), np.array([-1]), np.array([1])))
     assert v.optimum_hamming(truth, missing) == 1
     assert v.cpt_agreement(truth, missing) == pytest.approx(2 / 3)
-    comps = v.Comparisons([[1, 1, 1]], [[1, 0, 1]], ("A", "B", "C"))
+    comps = L.Comparisons([[1, 1, 1]], [[1, 0, 1]], ("A", "B", "C"))
     assert v.pairwise_accuracy(missing, comps) == 0.5
 
 
@@ -225,7 +226,7 @@ def test_metrics_accept_a_reordered_dict_and_reject_other_attributes():
 def test_consistency_learner_recovers_the_net_from_all_swaps(seed):
     net = v.planted_cpnet(5, 2, seed=seed)
     every_swap = v.sample_swaps(net, 5 * 16, seed=seed)
-    learned = v.learn_consistent_cpnet(every_swap, max_parents=2, as_cpnet=False)
+    learned = L.learn_consistent_cpnet(every_swap, max_parents=2, as_cpnet=False)
     assert v.structural_hamming_distance(net, learned) == 0
     assert v.cpt_agreement(net, learned) == 1.0
 
@@ -234,7 +235,7 @@ def test_consistency_learner_recovers_the_net_from_all_swaps(seed):
 def test_consistency_learner_entails_every_training_swap(seed):
     net = v.planted_cpnet(9, 2, seed=seed)
     train = v.sample_swaps(net, 60, seed=seed)
-    learned = v.learn_consistent_cpnet(train, max_parents=2, as_cpnet=False)
+    learned = L.learn_consistent_cpnet(train, max_parents=2, as_cpnet=False)
     assert learned.diagnostics["consistent"]
     assert all(len(p) <= 2 for p in learned.parents)
     assert (learned.orient(train.better, train.worse) == 1).all()
@@ -243,7 +244,7 @@ def test_consistency_learner_entails_every_training_swap(seed):
 def test_consistency_learner_reproduces_general_pairs_in_its_placement_order():
     net = v.planted_cpnet(7, 2, seed=3)
     train = v.sample_ranking(net, 15, seed=0, extension="lexicographic")
-    learned = v.learn_consistent_cpnet(train, as_cpnet=False)
+    learned = L.learn_consistent_cpnet(train, as_cpnet=False)
     verdict = learned.orient(train.better, train.worse, order=learned.diagnostics["order"])
     assert (verdict == 1).all()
 
@@ -251,8 +252,8 @@ def test_consistency_learner_reproduces_general_pairs_in_its_placement_order():
 def test_consistency_learner_tolerates_noise_when_asked():
     net = v.planted_cpnet(9, 2, seed=11)
     train = v.flip_comparisons(v.sample_swaps(net, 1500, seed=0), 0.1, seed=0)
-    strict = v.learn_consistent_cpnet(train, max_parents=2, as_cpnet=False)
-    tolerant = v.learn_consistent_cpnet(train, max_parents=2, tolerance=0.2, as_cpnet=False)
+    strict = L.learn_consistent_cpnet(train, max_parents=2, as_cpnet=False)
+    tolerant = L.learn_consistent_cpnet(train, max_parents=2, tolerance=0.2, as_cpnet=False)
     assert not strict.diagnostics["consistent"]
     assert v.structural_hamming_distance(net, tolerant) < v.structural_hamming_distance(net, strict) \
         or v.structural_hamming_distance(net, tolerant) == 0
@@ -262,19 +263,19 @@ def test_consistency_learner_tolerates_noise_when_asked():
 def test_consistency_learner_with_zero_parents_and_bad_options():
     net = v.planted_cpnet(6, 2, seed=0)
     train = v.sample_swaps(net, 100, seed=0)
-    flat = v.learn_consistent_cpnet(train, max_parents=0, as_cpnet=False)
+    flat = L.learn_consistent_cpnet(train, max_parents=0, as_cpnet=False)
     assert not flat.edges()
     for bad in (6, -1, 1.5, True):
         with pytest.raises(LearningError, match="max_parents"):
-            v.learn_consistent_cpnet(train, max_parents=bad)
+            L.learn_consistent_cpnet(train, max_parents=bad)
     with pytest.raises(LearningError, match="tolerance"):
-        v.learn_consistent_cpnet(train, tolerance=0.7)
+        L.learn_consistent_cpnet(train, tolerance=0.7)
     with pytest.raises(LearningError):
-        v.learn_consistent_cpnet([[0, 1]])
+        L.learn_consistent_cpnet([[0, 1]])
     with pytest.raises(LearningError, match="attributes"):
-        v.learn("consistency", train, attributes=["P1", "P2", "P3", "P4", "P5", "P6"])
+        L.fit_learner("consistency", L.to_preference_database(train), attributes=["P1", "P2", "P3", "P4", "P5", "P6"])
     with pytest.raises(LearningError, match="unknown learner"):
-        v.learn("oracle", train)
+        L.fit_learner("oracle", L.to_preference_database(train))
 
 
 # ---------------------------------------------------------------------- experiments and plots
@@ -333,8 +334,9 @@ def test_plots_return_figures():
 
 def test_errata_are_collected_with_unique_keys():
     keys = list(errata.table("validation").index)
-    assert "validation-consistency-learner-nonswap" in keys and "validation-noise" in keys
+    assert "validation-noise" in keys
     assert all(key.startswith("validation-") for key in keys)
+    assert "learning-consistency-learner-nonswap" in errata.table("learning.consistency").index
     assert issubclass(InputError, CpnetLabError)
 
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import pytest
 
+from cpnet_lab import learning as L
 from cpnet_lab import validation as v
 from cpnet_lab.errors import InputError, LearningError
 from cpnet_lab.rng import make_rng
@@ -27,7 +28,7 @@ def test_planted_net_converts_to_an_equivalent_cpnet(seed):
     assert list(net.variables) == list(table.variables)
     best, _ = table.optimum()
     assert net.optimal_outcome() == outcome_dict(table, best)
-    back = v.TableNet.from_spec(net)
+    back = L.TableNet.from_spec(net)
     assert v.structural_hamming_distance(table, back) == 0 and v.cpt_agreement(table, back) == 1.0
 
 
@@ -56,7 +57,9 @@ def test_orient_agrees_with_cpnet_dominance_on_dominated_pairs():
 
 def test_consistency_learner_returns_a_cpnet_with_diagnostics():
     table = v.planted_cpnet(9, 2, seed=1)
-    learned = v.learn("consistency", v.sample_swaps(table, 300, seed=0))
+    fitted = L.make_learner("consistency").fit(L.to_preference_database(v.sample_swaps(table, 300, seed=0)))
+    assert fitted.diagnostics_ is fitted.cpnet_.diagnostics
+    learned = fitted.cpnet_
     assert isinstance(learned, cpnet.CPNet)
     assert learned.diagnostics["consistent"]
     assert v.evaluate(table, learned)["shd"] == 0
@@ -64,18 +67,18 @@ def test_consistency_learner_returns_a_cpnet_with_diagnostics():
 
 def test_preference_database_round_trip():
     comps = v.sample_ranking(v.planted_cpnet(9, 2, seed=0), 10, seed=0)
-    db = v.to_preference_database(comps)
+    db = L.to_preference_database(comps)
     assert len(db) == 45 and tuple(db.attributes) == comps.attributes
-    back = v.comparisons_from_database(db)
+    back = L.comparisons_from_database(db)
     assert (back.better == comps.better).all() and (back.worse == comps.worse).all()
     with pytest.raises(InputError):
-        v.comparisons_from_database(object())
+        L.comparisons_from_database(object())
 
 
 def test_alg2_runs_through_the_same_interface():
     table = v.planted_cpnet(9, 2, seed=2)
     train = v.sample_comparisons(table, "ranking", 45, seed=0)
-    learned = v.learn("alg2", train)
+    learned = L.fit_learner("alg2", L.to_preference_database(train)).cpnet_
     assert isinstance(learned, cpnet.CPNet)
     test = v.sample_comparisons(table, "ranking", 100, seed=1)
     metrics = v.evaluate(table, learned, test)
@@ -83,7 +86,7 @@ def test_alg2_runs_through_the_same_interface():
     assert metrics["shd"] == v.structural_hamming_distance(table, learned)
     assert v.evaluate(table, table, test)["shd"] == 0
     with pytest.raises(LearningError):
-        v.learn("alg2", train, alpha1=1.5)
+        L.fit_learner("alg2", L.to_preference_database(train), alpha1=1.5)
     frame = v.learning_curve([10, 45], n_nets=2, learners=("alg2", "consistency"), n_test=45, seed=0)
     assert set(frame["learner"]) == {"alg2", "consistency"} and len(frame) == 8
 

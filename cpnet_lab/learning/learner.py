@@ -1,10 +1,17 @@
-"""The whole learner: Alg. 2, Alg. 3 and the forward sweep, as a result or as a CPNet, and Table 2."""
+"""The whole learner: Alg. 2, Alg. 3 and the forward sweep, as a result or as a CPNet, and Table 2.
+
+:class:`Learner` is the shape every learner of the package takes (parameters in the
+constructor, ``fit(db)`` returning the fitted learner with ``cpnet_`` and
+``diagnostics_``); :class:`Alg2Learner` is the paper's learner in that shape.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 from cpnet_lab.cpnet.draw import condition_text
+from cpnet_lab.errata import Erratum
+from cpnet_lab.errors import LearningError
 from cpnet_lab.learning._docs import fill_doc
 from cpnet_lab.learning.alg3 import CPTResult, learn_cpt, optimal_sweep, topological_order
 from cpnet_lab.learning.counts import learn_structure, options_and_counts
@@ -13,7 +20,8 @@ from cpnet_lab.learning.options import LearningOptions
 from cpnet_lab.learning.preferences import PreferenceDatabase
 from cpnet_lab.learning.structure import Structure
 
-__all__ = ["Learned", "learn", "build_cpnet", "learn_cpnet", "table2"]
+__all__ = ["Learned", "learn", "build_cpnet", "learn_cpnet", "table2", "Learner", "Alg2Learner",
+           "ALG2_DEFAULTS"]
 
 
 @dataclass
@@ -188,3 +196,110 @@ def table2(learned: Learned):
     frame = pd.DataFrame(records)
     frame = frame.sort_values(["_rank", "printed"], ascending=[True, False], kind="stable")
     return frame.drop(columns="_rank").reset_index(drop=True)
+
+
+class Learner:
+    """The shape of every learner: parameters in the constructor, :meth:`fit` on a database.
+
+    A subclass sets its parameters as attributes in ``__init__`` (nothing else
+    happens there) and implements ``_fit(db) -> (net, diagnostics)``.  After
+    :meth:`fit`, ``cpnet_`` is the learned :class:`~cpnet_lab.cpnet.network.CPNet`
+    (its ``diagnostics`` attribute set too) and ``diagnostics_`` what the learner
+    reports about the run.
+    """
+
+    def fit(self, db: PreferenceDatabase) -> "Learner":
+        """Learn a CP-net from ``db``; returns ``self``, fitted.
+
+        Parameters
+        ----------
+        db : PreferenceDatabase
+
+        Returns
+        -------
+        Learner
+            ``self``, with ``cpnet_`` and ``diagnostics_``.
+
+        Raises
+        ------
+        LearningError
+            ``db`` not a PreferenceDatabase, too small for the learner, or a
+            bad parameter.
+        """
+        if not isinstance(db, PreferenceDatabase):
+            raise LearningError(f"{type(self).__name__}.fit needs a PreferenceDatabase, got {type(db).__name__}")
+        net, diagnostics = self._fit(db)
+        net.diagnostics = diagnostics
+        self.cpnet_, self.diagnostics_ = net, diagnostics
+        return self
+
+    def _fit(self, db: PreferenceDatabase):
+        raise NotImplementedError(f"{type(self).__name__} must implement _fit(db) -> (net, diagnostics)")
+
+    def get_params(self) -> dict:
+        """The constructor parameters, ``{name: value}`` (fitted ``*_`` attributes left out).
+
+        Returns
+        -------
+        dict
+        """
+        return {k: v for k, v in vars(self).items() if not k.endswith("_")}
+
+    def __repr__(self) -> str:
+        params = ", ".join(f"{k}={v!r}" for k, v in self.get_params().items())
+        return f"{type(self).__name__}({params})"
+
+
+#: Thresholds of :class:`Alg2Learner` when the caller gives none (the paper prints no values).
+ALG2_DEFAULTS = {"alpha1": 0.1, "alpha2": 0.6}
+
+
+class Alg2Learner(Learner):
+    """The paper's learner, Alg. 2 + Alg. 3 (:func:`learn_cpnet`), as a :class:`Learner`.
+
+    Parameters
+    ----------
+    alpha1, alpha2 : threshold, optional
+        Default :data:`ALG2_DEFAULTS`; read exactly (see :func:`learn_cpnet`).
+    options : LearningOptions, optional
+    **overrides
+        Fields of :class:`LearningOptions` (e.g. ``cpt_rule="pairwise_vote"``).
+
+    Attributes
+    ----------
+    cpnet_ : CPNet
+    diagnostics_ : Learned
+
+    Examples
+    --------
+    >>> db = PreferenceDatabase.from_ranking(["100", "110", "011", "000", "101"])
+    >>> fitted = Alg2Learner(0.5, 0.6).fit(db)
+    >>> fitted.cpnet_.parents["P1"], fitted.diagnostics_.optimum_string
+    (('P3',), '100')
+    """
+
+    def __init__(self, alpha1=ALG2_DEFAULTS["alpha1"], alpha2=ALG2_DEFAULTS["alpha2"],
+                 options: LearningOptions | None = None, **overrides):
+        self.alpha1, self.alpha2, self.options = alpha1, alpha2, options
+        self.overrides = overrides
+
+    def _fit(self, db):
+        check_database(db)
+        net = build_cpnet(learn(db, self.alpha1, self.alpha2, self.options, **self.overrides))
+        return net, net.diagnostics
+
+
+# ---------------------------------------------------------------------- errata
+ERRATA = (
+    Erratum(
+        key="learning-alg2-default-thresholds",
+        where="Sec. 3, Alg. 2 (alpha1, alpha2)",
+        kind="interpretation",
+        paper="thresholds alpha1, alpha2 in [0, 1]; no values printed",
+        ours=(f"Alg2Learner (the experiments on planted nets) runs Alg. 2 with alpha1 = "
+              f"{ALG2_DEFAULTS['alpha1']:g}, alpha2 = {ALG2_DEFAULTS['alpha2']:g} and the paper-faithful "
+              "options unless told otherwise (ALG2_DEFAULTS)"),
+        why=(f"a mid-range pair: alpha2 = {ALG2_DEFAULTS['alpha2']:g} admits factors clearly above chance; the notebook "
+             "shows how the verdict moves with other values and the pairwise-vote CPT rule"),
+    ),
+)

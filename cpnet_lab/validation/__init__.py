@@ -1,18 +1,17 @@
 """Stage 7 (beyond the paper): does the learner recover a known CP-net?
 
 Planted CP-nets (:mod:`~cpnet_lab.validation.planted`) give a ground truth; comparisons
-sampled from them train the learners of :mod:`~cpnet_lab.validation.learners` (the
-paper's Alg. 2 + Alg. 3 and a consistency-based second learner); the metrics of
+sampled from them train the learners of :data:`cpnet_lab.learning.LEARNERS` (the
+paper's Alg. 2 + Alg. 3 and a consistency-based second learner), by name; the metrics of
 :mod:`~cpnet_lab.validation.metrics` score the result; :mod:`~cpnet_lab.validation.curves`
 runs learning curves and :mod:`~cpnet_lab.validation.stability` leave-one-out and
 bootstrap experiments on the paper's ten trajectories.  Nets and comparisons are stored
-as arrays by :mod:`~cpnet_lab.validation.tables`.  Notebook 08 tells the story.
+as arrays by :mod:`cpnet_lab.learning.arrays`.  Notebook 08 tells the story.
 """
 
 from __future__ import annotations
 
-from cpnet_lab.validation import curves, learners, metrics, planted, stability, tables
-from cpnet_lab.validation.tables import Comparisons, TableNet, comparisons_from_database, to_preference_database
+from cpnet_lab.validation import curves, metrics, planted, stability
 from cpnet_lab.validation.planted import (
     DESIGNS, flip_comparisons, planted_cpnet, sample_comparisons, sample_ranking, sample_swaps,
 )
@@ -20,19 +19,16 @@ from cpnet_lab.validation.metrics import (
     cpt_agreement, edge_precision_recall, evaluate, optimum_hamming, pairwise_accuracy,
     structural_hamming_distance,
 )
-from cpnet_lab.validation.learners import ALG2_DEFAULTS, LEARNERS, learn, learn_consistent_cpnet
 from cpnet_lab.validation.curves import curve_verdict, learning_curve, plot_learning_curves
 from cpnet_lab.validation.stability import (
     bootstrap_edge_frequencies, leave_one_out, paper_data, plot_edge_stability,
 )
 
 __all__ = [
-    "tables", "planted", "metrics", "learners", "curves", "stability",
-    "TableNet", "Comparisons", "to_preference_database", "comparisons_from_database",
+    "planted", "metrics", "curves", "stability",
     "DESIGNS", "planted_cpnet", "sample_ranking", "sample_swaps", "sample_comparisons", "flip_comparisons",
     "structural_hamming_distance", "edge_precision_recall", "cpt_agreement", "pairwise_accuracy",
     "optimum_hamming", "evaluate",
-    "LEARNERS", "ALG2_DEFAULTS", "learn", "learn_consistent_cpnet",
     "curve_verdict", "learning_curve", "plot_learning_curves",
     "paper_data", "leave_one_out", "bootstrap_edge_frequencies", "plot_edge_stability",
 ]

@@ -13,11 +13,11 @@ import numpy as np
 
 from cpnet_lab.errors import InputError, LearningError
 from cpnet_lab.rng import spawn
-from cpnet_lab.validation.learners import LEARNERS, learn
+from cpnet_lab.learning.arrays import _integer, to_preference_database
+from cpnet_lab.learning.registry import LEARNERS, fit_learner
 from cpnet_lab.validation.metrics import evaluate, pairwise_accuracy
 from cpnet_lab.validation.planted import DESIGNS, _noise_fraction, flip_comparisons, planted_cpnet, \
     sample_comparisons
-from cpnet_lab.validation.tables import _integer
 
 __all__ = ["PAPER_SIZE", "learning_curve", "curve_verdict", "plot_learning_curves"]
 
@@ -95,7 +95,7 @@ def learning_curve(sizes, n_nets: int = 20, n_variables: int = 9, max_parents: i
             train = flip_comparisons(train, noise, seed=rng)
             for name in learners:
                 start = time.perf_counter()
-                learned = learn(name, train, **learner_options.get(name, {}))
+                learned = fit_learner(name, to_preference_database(train), **learner_options.get(name, {})).cpnet_
                 seconds = time.perf_counter() - start
                 metrics = evaluate(planted, learned, test)
                 rows.append({"learner": name, "design": design, "noise": noise, "size": size,

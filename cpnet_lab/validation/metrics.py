@@ -3,7 +3,7 @@
 Structure: :func:`structural_hamming_distance`, :func:`edge_precision_recall`;
 preferences: :func:`cpt_agreement`, :func:`pairwise_accuracy` (held-out comparisons),
 :func:`optimum_hamming`; all gathered by :func:`evaluate`.  Every metric accepts a
-:class:`~cpnet_lab.validation.tables.TableNet`, a :class:`cpnet_lab.cpnet.network.CPNet`
+:class:`~cpnet_lab.learning.arrays.TableNet`, a :class:`cpnet_lab.cpnet.network.CPNet`
 or its dictionary, and stays defined on empty graphs and incomplete CPTs.
 """
 
@@ -13,7 +13,7 @@ import numpy as np
 
 from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import InputError
-from cpnet_lab.validation.tables import Comparisons, TableNet, _as_table, _bits, comparisons_from_database
+from cpnet_lab.learning.arrays import Comparisons, TableNet, _as_table, _bits, comparisons_from_database
 
 __all__ = ["structural_hamming_distance", "edge_precision_recall", "cpt_agreement",
            "pairwise_accuracy", "optimum_hamming", "evaluate"]
@@ -45,7 +45,7 @@ def structural_hamming_distance(true, learned) -> int:
 
     Examples
     --------
-    >>> from cpnet_lab.validation import TableNet
+    >>> from cpnet_lab.learning import TableNet
     >>> truth = TableNet(("A", "B"), ((), (0,)), ((1,), (0, 1)))          # A -> B
     >>> reversed_ = TableNet(("A", "B"), ((1,), ()), ((1, 0), (1,)))      # B -> A
     >>> structural_hamming_distance(truth, reversed_), structural_hamming_distance(truth, truth)
@@ -131,7 +131,7 @@ def pairwise_accuracy(net, comparisons: Comparisons) -> float:
     Examples
     --------
     >>> import numpy as np
-    >>> from cpnet_lab.validation import Comparisons, TableNet
+    >>> from cpnet_lab.learning import Comparisons, TableNet
     >>> net = TableNet(("A", "B"), ((), (0,)), ((1,), (0, 1)))     # prefer A = 1, B copies A
     >>> held_out = Comparisons(np.array([[1, 1], [0, 0]]), np.array([[0, 1], [1, 1]]), ("A", "B"))
     >>> pairwise_accuracy(net, held_out)                          # 11 > 01 right, 00 > 11 wrong
@@ -195,7 +195,8 @@ def evaluate(true, learned, test: Comparisons | None = None) -> dict:
 
     Examples
     --------
-    >>> from cpnet_lab.validation import TableNet, evaluate
+    >>> from cpnet_lab.learning import TableNet
+    >>> from cpnet_lab.validation import evaluate
     >>> truth = TableNet(("A", "B"), ((), (0,)), ((1,), (0, 1)))    # A -> B, B copies A
     >>> guess = TableNet(("A", "B"), ((), ()), ((1,), (1,)))        # no edge, B prefers 1
     >>> metrics = evaluate(truth, guess)

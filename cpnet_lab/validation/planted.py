@@ -20,7 +20,7 @@ import numpy as np
 from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import InputError
 from cpnet_lab.rng import make_rng
-from cpnet_lab.validation.tables import Comparisons, TableNet, _as_table, _bits, _integer
+from cpnet_lab.learning.arrays import Comparisons, TableNet, _as_table, _bits, _integer
 
 __all__ = ["planted_cpnet", "sample_ranking", "sample_swaps", "sample_comparisons", "flip_comparisons"]
 
@@ -129,7 +129,7 @@ def sample_ranking(net, n_outcomes: int, seed=None, weights=None, extension: str
         trajectories); ``"lexicographic"`` sorts by the ordering query of
         the topological order ``argsort(weights)`` reversed (a subject who
         decides at the first differing variable; with it every comparison
-        meets the condition :func:`learn_consistent_cpnet` checks).
+        meets the condition :func:`cpnet_lab.learning.learn_consistent_cpnet` checks).
 
     Returns
     -------

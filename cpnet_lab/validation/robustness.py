@@ -7,7 +7,7 @@ fresh judgments of the same ten reaches.  For each subject:
 * the literal Alg. 2 + Alg. 3 (:func:`cpnet_lab.reproduction.reproduction_window`,
   the learner's own code, cycle step included) — on which (alpha1, alpha2)
   does it learn exactly Fig. 6, Table 2 and ``000001111``?
-* the consistency learner (:func:`cpnet_lab.validation.learners.learn_consistent_cpnet`,
+* the consistency learner (:func:`cpnet_lab.learning.consistency.learn_consistent_cpnet`,
   in-degree at most 3, the in-degree of Fig. 6's P6) — does it learn Fig. 6's
   structure, Table 2's printed preferences and the optimum, per tolerance?
 
@@ -102,10 +102,9 @@ class RobustnessStudy:
 
 def _consistency_hits(db: PreferenceDatabase, tolerance: float):
     from cpnet_lab.reproduction import FIG6_PARENTS, PAPER_OPTIMUM, TABLE2_ROWS
-    from cpnet_lab.validation.tables import comparisons_from_database
-    from cpnet_lab.validation.learners import learn_consistent_cpnet
+    from cpnet_lab.learning.consistency import learn_consistent_cpnet
 
-    net = learn_consistent_cpnet(comparisons_from_database(db), max_parents=3, tolerance=tolerance,
+    net = learn_consistent_cpnet(db, max_parents=3, tolerance=tolerance,
                                  as_cpnet=False)
     want = {(p, c) for c, ps in FIG6_PARENTS.items() for p in ps}
     structure = net.named_edges() == want

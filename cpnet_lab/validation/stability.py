@@ -15,9 +15,9 @@ from cpnet_lab.errors import InputError, LearningError
 from cpnet_lab.learning import as_outcome, outcome_string
 from cpnet_lab.reproduction import dataset
 from cpnet_lab.rng import make_rng
-from cpnet_lab.validation.learners import LEARNERS, learn
+from cpnet_lab.learning.arrays import Comparisons, _as_table, _binary_matrix, _integer, to_preference_database
+from cpnet_lab.learning.registry import LEARNERS, fit_learner
 from cpnet_lab.validation.metrics import pairwise_accuracy
-from cpnet_lab.validation.tables import Comparisons, _as_table, _binary_matrix, _integer
 
 __all__ = ["paper_data", "leave_one_out", "bootstrap_edge_frequencies", "plot_edge_stability"]
 
@@ -152,7 +152,7 @@ def leave_one_out(outcomes, judgments, attributes, learners=("alg2", "consistenc
             continue
         test = Comparisons(np.array(better), np.array(worse), attributes)
         for name in learners:
-            learned = learn(name, train, **learner_options.get(name, {}))
+            learned = fit_learner(name, to_preference_database(train), **learner_options.get(name, {})).cpnet_
             rows.append({"learner": name, "left_out": names[left], "n_train": len(train),
                          "n_test": len(test), "accuracy": pairwise_accuracy(learned, test)})
     return pd.DataFrame(rows, columns=["learner", "left_out", "n_train", "n_test", "accuracy"])
@@ -213,7 +213,8 @@ def bootstrap_edge_frequencies(outcomes, judgments, attributes, learner: str = "
         train = _ranked_comparisons(outcomes, beats, attributes, keep)
         if train is None:
             continue
-        learned = _as_table(learn(learner, train, **dict(learner_options or {})), variables=attributes)
+        fitted = fit_learner(learner, to_preference_database(train), **dict(learner_options or {}))
+        learned = _as_table(fitted.cpnet_, variables=attributes)
         for parent, child in learned.edges():
             counts[parent, child] += 1
         used += 1

@@ -1,14 +1,10 @@
-"""The learners the validation stage compares, behind one call, :func:`learn`.
+"""A second learner: consistency-based layering (:class:`ConsistencyLearner`).
 
-* ``"alg2"``: the paper's Alg. 2 + Alg. 3 (:func:`cpnet_lab.learning.learn_cpnet`) with
-  the thresholds :data:`ALG2_DEFAULTS` unless told otherwise;
-* ``"alg2_vote"``: the same with Alg. 3 read as a ceteris-paribus vote
-  (``cpt_rule="pairwise_vote"``);
-* ``"consistency"``: :func:`learn_consistent_cpnet`, a learner in the line of Dimopoulos,
-  Michael and Athienitou (IJCAI 2009, "Ceteris paribus preference elicitation with
-  predictive guarantees"), which builds an acyclic CP-net of in-degree at most
-  ``max_parents`` layer by layer, placing at each step a variable whose examples are
-  explained by the smallest parent set drawn from the variables already placed.
+A learner in the line of Dimopoulos, Michael and Athienitou (IJCAI 2009, "Ceteris
+paribus preference elicitation with predictive guarantees"): it builds an acyclic CP-net
+of in-degree at most ``max_parents`` layer by layer, placing at each step a variable
+whose examples are explained by the smallest parent set drawn from the variables
+already placed.
 
 Footing of the consistency learner: if an acyclic CP-net entails ``o > o'`` and ``X``
 is a variable on which the outcomes differ while they agree on every ancestor of ``X``,
@@ -29,11 +25,10 @@ import numpy as np
 
 from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import LearningError
-from cpnet_lab.learning import learn_cpnet
-from cpnet_lab.validation.tables import Comparisons, TableNet, _context_codes, comparisons_from_database, \
-    to_preference_database
+from cpnet_lab.learning.arrays import Comparisons, TableNet, _context_codes, comparisons_from_database
+from cpnet_lab.learning.learner import Learner
 
-__all__ = ["learn_consistent_cpnet", "LEARNERS", "ALG2_DEFAULTS", "learn"]
+__all__ = ["ConsistencyLearner", "learn_consistent_cpnet"]
 
 
 def _violations(labels: np.ndarray, codes: np.ndarray, n_codes: int):
@@ -44,7 +39,7 @@ def _violations(labels: np.ndarray, codes: np.ndarray, n_codes: int):
     return violations, table.astype(np.int8)
 
 
-def learn_consistent_cpnet(comparisons: Comparisons, max_parents: int = 2, tolerance: float = 0.0,
+def learn_consistent_cpnet(comparisons, max_parents: int = 2, tolerance: float = 0.0,
                            as_cpnet: bool = True):
     """Learn an acyclic binary CP-net of bounded in-degree consistent with comparisons.
 
@@ -73,7 +68,7 @@ def learn_consistent_cpnet(comparisons: Comparisons, max_parents: int = 2, toler
 
     Parameters
     ----------
-    comparisons : Comparisons
+    comparisons : PreferenceDatabase or Comparisons
         The training comparisons (``better[r] > worse[r]``).
     max_parents : int, optional
         In-degree bound ``k >= 0`` (default 2).
@@ -96,22 +91,24 @@ def learn_consistent_cpnet(comparisons: Comparisons, max_parents: int = 2, toler
     Raises
     ------
     LearningError
-        For a bad ``max_parents`` or ``tolerance``, or data that is not
-        :class:`Comparisons`.
+        For a bad ``max_parents`` or ``tolerance``, or data that is neither
+        a PreferenceDatabase nor :class:`Comparisons`.
 
     Examples
     --------
     The ranking ``11 > 10 > 00 > 01`` says: prefer ``P1 = 1``, and ``P2`` as ``P1``:
 
     >>> from cpnet_lab.learning import PreferenceDatabase
-    >>> from cpnet_lab.validation import comparisons_from_database
     >>> db = PreferenceDatabase.from_ranking(["11", "10", "00", "01"])
-    >>> net = learn_consistent_cpnet(comparisons_from_database(db), max_parents=1)
+    >>> net = learn_consistent_cpnet(db, max_parents=1)
     >>> net, net.parents["P2"], net.diagnostics["consistent"]
     (<CPNet: 2 variables, 1 edge, acyclic>, ('P1',), True)
     """
     if not isinstance(comparisons, Comparisons):
-        raise LearningError(f"learn_consistent_cpnet needs Comparisons, got {type(comparisons).__name__}")
+        if not (hasattr(comparisons, "better") and hasattr(comparisons, "worse")):
+            raise LearningError(f"learn_consistent_cpnet needs a PreferenceDatabase or Comparisons, "
+                                f"got {type(comparisons).__name__}")
+        comparisons = comparisons_from_database(comparisons)
     n = comparisons.n_variables
     if isinstance(max_parents, bool) or not isinstance(max_parents, (int, np.integer)) or not 0 <= max_parents < n:
         raise LearningError(f"max_parents must be an integer in [0, {n - 1}] for {n} variables, got {max_parents!r}")
@@ -177,72 +174,42 @@ def learn_consistent_cpnet(comparisons: Comparisons, max_parents: int = 2, toler
     return result
 
 
-#: Thresholds used for Alg. 2 when the caller gives none (the paper prints no values).
-ALG2_DEFAULTS = {"alpha1": 0.1, "alpha2": 0.6}
-
-
-def _learn_alg2(train: Comparisons, **options):
-    return learn_cpnet(to_preference_database(train), **{**ALG2_DEFAULTS, **options})
-
-
-def _learn_alg2_vote(train: Comparisons, **options):
-    return _learn_alg2(train, **{"cpt_rule": "pairwise_vote", **options})
-
-
-def _learn_consistency(train: Comparisons, **options):
-    return learn_consistent_cpnet(train, **options)
-
-
-#: Learners compared by the experiments: name -> function(Comparisons, **options) -> CPNet.
-#: ``"alg2"`` is Alg. 2 + Alg. 3 as printed; ``"alg2_vote"`` is Alg. 2 with the learning
-#: module's ceteris-paribus ``cpt_rule="pairwise_vote"`` reading of Alg. 3.
-LEARNERS = {"alg2": _learn_alg2, "alg2_vote": _learn_alg2_vote, "consistency": _learn_consistency}
-
-
-def learn(name: str, train, attributes=None, **options):
-    """Run learner ``name`` on training comparisons.
+class ConsistencyLearner(Learner):
+    """The consistency learner (:func:`learn_consistent_cpnet`) as a :class:`Learner`.
 
     Parameters
     ----------
-    name : {"alg2", "alg2_vote", "consistency"}
-        ``"alg2"``: the paper's Alg. 2 + Alg. 3 (:func:`cpnet_lab.learning.learn_cpnet`,
-        options ``alpha1``, ``alpha2``, ...); ``"alg2_vote"``: the same with
-        Alg. 3 read as a ceteris-paribus vote; ``"consistency"``:
-        :func:`learn_consistent_cpnet` (options ``max_parents``, ``tolerance``).
-    train : Comparisons or PreferenceDatabase
-    attributes : sequence of str, optional
-        The attributes the caller expects; a mismatch with the data raises.
-    **options
-        Passed to the learner.
+    max_parents : int, optional
+        In-degree bound (default 2).
+    tolerance : float, optional
+        Admitted fraction of violated examples per variable, in ``[0, 0.5]``.
 
-    Returns
-    -------
-    CPNet
+    Attributes
+    ----------
+    cpnet_ : CPNet
+    diagnostics_ : dict
+        ``order``, ``violations``, ``relaxed_steps``, ``consistent``, ...
 
     Examples
     --------
-    >>> from cpnet_lab.validation import planted_cpnet, sample_swaps, learn, structural_hamming_distance
-    >>> truth = planted_cpnet(n_variables=5, max_parents=1, seed=4)
-    >>> train = sample_swaps(truth, 80, seed=5)                  # all 5 * 2**4 swaps
-    >>> learned = learn("consistency", train, max_parents=1)
-    >>> learned.diagnostics["consistent"], structural_hamming_distance(truth, learned)
-    (True, 0)
-    >>> sorted(learn("alg2", train).domains) == list(truth.variables)
-    True
+    >>> from cpnet_lab.learning import PreferenceDatabase
+    >>> db = PreferenceDatabase.from_ranking(["11", "10", "00", "01"])
+    >>> ConsistencyLearner(max_parents=1).fit(db).diagnostics_["order"]
+    ['P1', 'P2']
     """
-    if name not in LEARNERS:
-        raise LearningError(f"unknown learner {name!r}; choose from {sorted(LEARNERS)}")
-    train = comparisons_from_database(train)
-    if attributes is not None and tuple(attributes) != train.attributes:
-        raise LearningError(f"learner {name!r} was told attributes {list(attributes)} but the data "
-                            f"is over {list(train.attributes)}")
-    return LEARNERS[name](train, **options)
+
+    def __init__(self, max_parents: int = 2, tolerance: float = 0.0):
+        self.max_parents, self.tolerance = max_parents, tolerance
+
+    def _fit(self, db):
+        net = learn_consistent_cpnet(db, self.max_parents, self.tolerance)
+        return net, net.diagnostics
 
 
 # ---------------------------------------------------------------------- errata
 ERRATA = (
     Erratum(
-        key="validation-consistency-learner-nonswap",
+        key="learning-consistency-learner-nonswap",
         where="beyond the paper (second learner); Dimopoulos et al. 2009",
         kind="interpretation",
         paper="Dimopoulos et al. learn acyclic CP-nets from comparisons under an entailment assumption",
@@ -254,23 +221,12 @@ ERRATA = (
              "the learned net then reproduces every comparison under the ordering query"),
     ),
     Erratum(
-        key="validation-consistency-learner-defaults",
+        key="learning-consistency-learner-defaults",
         where="beyond the paper (second learner)",
         kind="interpretation",
         paper="a consistent net must orient every example; contexts never seen are unconstrained",
         ours=("a CPT row with no example copies the variable's majority preference over all its "
               "examples, 1 > 0 on a tie; with tolerance > 0 each context takes its majority value"),
         why="keeps the learned CPT complete so the optimum and every comparison are defined",
-    ),
-    Erratum(
-        key="validation-alg2-thresholds",
-        where="Sec. 3, Alg. 2 (alpha1, alpha2)",
-        kind="interpretation",
-        paper="thresholds alpha1, alpha2 in [0, 1]; no values printed",
-        ours=(f"experiments on planted nets run Alg. 2 with alpha1 = {ALG2_DEFAULTS['alpha1']:g}, "
-              f"alpha2 = {ALG2_DEFAULTS['alpha2']:g} and the learning module's paper-faithful options "
-              "unless told otherwise (ALG2_DEFAULTS)"),
-        why=(f"a mid-range pair: alpha2 = {ALG2_DEFAULTS['alpha2']:g} admits factors clearly above chance; the notebook "
-             "shows how the verdict moves with other values and the pairwise-vote CPT rule"),
     ),
 )

@@ -3,8 +3,8 @@
 :class:`TableNet` stores a binary acyclic CP-net as parent index tuples and one
 preferred-value array per variable, fast enough to orient thousands of comparisons
 per millisecond; it converts to and from the :class:`cpnet_lab.cpnet.network.CPNet`
-dictionary format, so every metric of :mod:`cpnet_lab.validation.metrics` accepts the
-output of any learner.  :class:`Comparisons` holds ``m`` comparisons
+dictionary format, so every learner's output can be scored the same way (the metrics
+of the validation stage read both).  :class:`Comparisons` holds ``m`` comparisons
 ``better[r] > worse[r]`` of binary outcomes.
 """
 
@@ -15,9 +15,9 @@ from dataclasses import dataclass, field
 import networkx as nx
 import numpy as np
 
-from cpnet_lab.cpnet import CPNet
+from cpnet_lab.cpnet.network import CPNet
 from cpnet_lab.errors import CPNetError, CyclicCPNetError, InputError
-from cpnet_lab.learning import PreferenceDatabase
+from cpnet_lab.learning.preferences import PreferenceDatabase
 
 __all__ = ["TableNet", "Comparisons", "to_preference_database", "comparisons_from_database"]
 
@@ -165,7 +165,7 @@ class TableNet:
 
     Examples
     --------
-    >>> from cpnet_lab.validation import TableNet, Comparisons
+    >>> from cpnet_lab.learning.arrays import TableNet, Comparisons
     >>> net = TableNet(("A", "B"), ((), (0,)), ((1,), (0, 1)))   # A: prefer 1; B copies A
     >>> sorted(net.named_edges())
     [('A', 'B')]
@@ -469,7 +469,7 @@ class TableNet:
         index = {name: i for i, name in enumerate(names)}
         for name, dom in (spec.get("domains") or {}).items():
             if sorted(dom) != [0, 1]:
-                raise CPNetError(f"domain of {name!r} must be [0, 1] for validation, got {dom!r}")
+                raise CPNetError(f"domain of {name!r} must be [0, 1] for a TableNet, got {dom!r}")
         parents, tables = [], []
         for name in names:
             pa_names = list(spec["parents"].get(name, []))
