@@ -11,14 +11,15 @@ from matplotlib.figure import Figure
 from cpnet_lab import learning
 from cpnet_lab.errors import LearningError, PreferenceError
 from cpnet_lab.learning import PreferenceDatabase
-from cpnet_lab.reproduction import compare, dataset
+from cpnet_lab import reproduction
+from cpnet_lab.reproduction import dataset
 
 
 class LP:
-    """The functions under test, each from its home module (learning or reproduction.compare)."""
+    """The functions under test, each from its stage (learning or reproduction)."""
 
     def __getattr__(self, name):
-        return getattr(learning if hasattr(learning, name) and name in learning.__all__ else compare,
+        return getattr(learning if hasattr(learning, name) and name in learning.__all__ else reproduction,
                        name)
 
 

@@ -8,7 +8,7 @@ from cpnet_lab.learning import PreferenceDatabase, learn
 from cpnet_lab.reproduction import SUBJECT, human_likeness, orders_hold, recorded_trajectories
 from cpnet_lab.reproduction.feasibility import check_learned
 from cpnet_lab.rng import make_rng
-from cpnet_lab.validation import robustness
+from cpnet_lab.validation import plots, robustness
 
 
 @pytest.fixture(scope="module")
@@ -39,7 +39,7 @@ def test_frequencies_match_the_learner_on_the_same_subjects(small):
 
 
 def test_plot_and_table(small):
-    fig = robustness.plot_robustness(small)
+    fig = plots.plot_robustness(small)
     assert len(fig.axes) == 4 and "misses Fig. 6" in fig.axes[0].get_title()
     assert small.table().shape == (3, 5)
 

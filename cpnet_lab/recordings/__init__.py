@@ -4,7 +4,7 @@ Modules, in the order data flow through them: ``tidy`` (the frame table every re
 ``jsonstream``, ``azure`` and ``csv_readers`` (the formats), ``readers`` (:func:`read_recording`),
 ``filtering`` (eq. 6), ``segmentation`` (Alg. 1, the reach, D0), ``resampling`` (11 points),
 ``preprocessing`` (the one-call chain), ``encoding`` (Fig. 5, Table 1), ``raw`` (data/raw) and
-``simulate`` (the synthetic recordings).
+``simulate`` (the synthetic recordings); ``plots`` draws Fig. 3, 4, 5 and the filters.
 """
 
 from __future__ import annotations
@@ -27,14 +27,15 @@ from cpnet_lab.recordings.resampling import (
 from cpnet_lab.recordings import preprocessing
 from cpnet_lab.recordings.preprocessing import (
     ProcessedReach, process_frame, process_recording, load_trajectory, trajectories_by_choice,
-    plot_wrist_motion, plot_filters, plot_trajectories,
 )
 from cpnet_lab.recordings import encoding
 from cpnet_lab.recordings.encoding import (
     N_BITS, ORIGIN_TOLERANCE, PAPER_PATTERNS, PAPER_RANKING, PAPER_TABLE1, check_trajectory,
     reference_line, point_profile, encode, encoding_margins, pattern_to_string, string_to_pattern,
-    all_patterns, track_data_table, paper_table1, table1_codes, choice_table, plot_point_profile,
+    all_patterns, track_data_table, paper_table1, table1_codes, choice_table,
 )
+from cpnet_lab.recordings import plots
+from cpnet_lab.recordings.plots import plot_wrist_motion, plot_filters, plot_trajectories, plot_point_profile
 from cpnet_lab.recordings import raw
 from cpnet_lab.recordings.raw import raw_recording, raw_notice
 from cpnet_lab.recordings import simulate
@@ -43,4 +44,4 @@ from cpnet_lab.recordings.simulate import (
     minimum_jerk_through, plan_reach, arm_reachable, simulate_reach, write_recordings, sha256,
 )
 
-__all__ = ['tidy', 'azure', 'csv_readers', 'readers', 'segmentation', 'filtering', 'resampling', 'preprocessing', 'encoding', 'simulate', 'raw', 'raw_recording', 'raw_notice', 'AZURE_JOINT_NAMES', 'KINECT_V2_JOINT_TYPES', 'AZURE_TO_KINECT', 'ARM_FROM_KINECT', 'COLUMNS', 'FORMATS', 'read_azure_json', 'read_azure_document', 'read_kinect_v2_csv', 'read_xyz_csv', 'read_recording', 'drop_untracked', 'wrist_speed', 'ReachSegment', 'segment_reach', 'check_gaps', 'rest_pose', 'relative_to_rest', 'arm_frames', 'FILTERS', 'mean_filter', 'median_filter', 'apply_filter', 'N_POINTS', 'RESAMPLING', 'resample', 'resample_times', 'ProcessedReach', 'process_frame', 'process_recording', 'load_trajectory', 'trajectories_by_choice', 'plot_wrist_motion', 'plot_filters', 'plot_trajectories', 'N_BITS', 'ORIGIN_TOLERANCE', 'PAPER_PATTERNS', 'PAPER_RANKING', 'PAPER_TABLE1', 'check_trajectory', 'reference_line', 'point_profile', 'encode', 'encoding_margins', 'pattern_to_string', 'string_to_pattern', 'all_patterns', 'track_data_table', 'paper_table1', 'table1_codes', 'choice_table', 'plot_point_profile', 'FPS', 'KinectPlacement', 'KinectNoise', 'DEFAULT_TARGET', 'ReachPlan', 'SimulatedRecording', 'minimum_jerk_through', 'plan_reach', 'arm_reachable', 'simulate_reach', 'write_recordings', 'sha256']
+__all__ = ['tidy', 'azure', 'csv_readers', 'readers', 'segmentation', 'filtering', 'resampling', 'preprocessing', 'encoding', 'plots', 'simulate', 'raw', 'raw_recording', 'raw_notice', 'AZURE_JOINT_NAMES', 'KINECT_V2_JOINT_TYPES', 'AZURE_TO_KINECT', 'ARM_FROM_KINECT', 'COLUMNS', 'FORMATS', 'read_azure_json', 'read_azure_document', 'read_kinect_v2_csv', 'read_xyz_csv', 'read_recording', 'drop_untracked', 'wrist_speed', 'ReachSegment', 'segment_reach', 'check_gaps', 'rest_pose', 'relative_to_rest', 'arm_frames', 'FILTERS', 'mean_filter', 'median_filter', 'apply_filter', 'N_POINTS', 'RESAMPLING', 'resample', 'resample_times', 'ProcessedReach', 'process_frame', 'process_recording', 'load_trajectory', 'trajectories_by_choice', 'plot_wrist_motion', 'plot_filters', 'plot_trajectories', 'N_BITS', 'ORIGIN_TOLERANCE', 'PAPER_PATTERNS', 'PAPER_RANKING', 'PAPER_TABLE1', 'check_trajectory', 'reference_line', 'point_profile', 'encode', 'encoding_margins', 'pattern_to_string', 'string_to_pattern', 'all_patterns', 'track_data_table', 'paper_table1', 'table1_codes', 'choice_table', 'plot_point_profile', 'FPS', 'KinectPlacement', 'KinectNoise', 'DEFAULT_TARGET', 'ReachPlan', 'SimulatedRecording', 'minimum_jerk_through', 'plan_reach', 'arm_reachable', 'simulate_reach', 'write_recordings', 'sha256']

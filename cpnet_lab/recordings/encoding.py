@@ -41,7 +41,6 @@ __all__ = [
     "paper_table1",
     "table1_codes",
     "choice_table",
-    "plot_point_profile",
     "ERRATA",
 ]
 
@@ -437,36 +436,6 @@ def choice_table(trajectories_by_choice: Mapping):
         raise EncodingError(f"every choice needs every trajectory; missing {incomplete}")
     return pd.DataFrame([{"filter": f, "resampling": m, **{n: codes[n] for n in names}}
                          for (f, m), codes in rows.items()])
-
-
-def plot_point_profile(trajectories: dict):
-    """Fig. 5: Q (distance from the origin) against P (point index) for each trajectory and its reference.
-
-    Parameters
-    ----------
-    trajectories : dict of str to (11, 3) arrays
-        Name → trajectory (m, D0-relative).
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-    """
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6.5, 4))
-    for k, (name, trajectory) in enumerate(trajectories.items()):
-        profile = point_profile(trajectory, name=name)
-        line, = ax.plot(profile.index, profile["Q"] * 100, "-o", ms=4,
-                        label=f"{name}: {pattern_to_string(encode(trajectory, name=name))}")
-        ax.plot(profile.index, profile["Q_reference"] * 100, ":", color=line.get_color(), lw=1)
-    ax.plot([], [], "k:", label="reference (dotted, own target)")
-    ax.set_xlabel("P (point: 0 = start, 1–9 passing points, 10 = target)")
-    ax.set_ylabel("Q, distance from the origin (cm)")
-    ax.set_xticks(range(N_POINTS))
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    return fig
 
 
 # --- errata --------------------------------------------------------------------------------------

@@ -19,9 +19,11 @@ from cpnet_lab.reproduction.pipeline import (
 )
 from cpnet_lab.reproduction import compare
 from cpnet_lab.reproduction.compare import (
-    PHASE_CLASSES, structure_class, PhaseMap, phase_map, plot_alpha_phase_map, options_table,
-    table2_comparison, plot_table2, options_summary,
+    PHASE_CLASSES, structure_class, PhaseMap, phase_map, options_table, table2_comparison,
+    options_summary,
 )
+from cpnet_lab.reproduction import plots
+from cpnet_lab.reproduction.plots import plot_alpha_phase_map, plot_table2
 from cpnet_lab.reproduction import explorer
 from cpnet_lab.reproduction.explorer import (
     Rendering, render, AlphaExplorer, alpha_explorer,
@@ -31,7 +33,7 @@ from cpnet_lab.reproduction.explorer import (
 
 __all__ = ['published', 'feasibility', 'subject', 'reconstruction', 'search', 'dataset', 'sources',
            'SOURCES', 'RECORDED_SOURCES', 'SIMULATED_SEED', 'RecordedSet', 'recorded_trajectories',
-           'DataSet', 'load_data', 'pipeline', 'compare', 'explorer', 'TABLE1_OUTCOMES', 'TABLE1_PAIRS',
+           'DataSet', 'load_data', 'pipeline', 'compare', 'plots', 'explorer', 'TABLE1_OUTCOMES', 'TABLE1_PAIRS',
            'FIG4', 'FIG6_PARENTS', 'TABLE2_ROWS', 'PAPER_OPTIMUM', 'OUTCOMES', 'NAMES', 'SCORES',
            'JUDGMENTS', 'ALPHA1', 'ALPHA2', 'SEARCH_SEED', 'SUBJECT', 'database', 'orders_hold',
            'reproduction_window', 'reproduction_distance', 'Window', 'Check', 'check_reproduction',

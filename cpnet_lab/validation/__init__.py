@@ -11,7 +11,7 @@ as arrays by :mod:`cpnet_lab.learning.arrays`.  Notebook 08 tells the story.
 
 from __future__ import annotations
 
-from cpnet_lab.validation import curves, metrics, planted, stability
+from cpnet_lab.validation import curves, metrics, planted, stability, plots
 from cpnet_lab.validation.planted import (
     DESIGNS, flip_comparisons, planted_cpnet, sample_comparisons, sample_ranking, sample_swaps,
 )
@@ -19,16 +19,18 @@ from cpnet_lab.validation.metrics import (
     cpt_agreement, edge_precision_recall, evaluate, optimum_hamming, pairwise_accuracy,
     structural_hamming_distance,
 )
-from cpnet_lab.validation.curves import curve_verdict, learning_curve, plot_learning_curves
+from cpnet_lab.validation.curves import curve_verdict, learning_curve
 from cpnet_lab.validation.stability import (
-    bootstrap_edge_frequencies, leave_one_out, paper_data, plot_edge_stability,
+    bootstrap_edge_frequencies, leave_one_out, paper_data,
 )
+from cpnet_lab.validation.plots import plot_edge_stability, plot_learning_curves, plot_robustness
 
 __all__ = [
-    "planted", "metrics", "curves", "stability",
+    "planted", "metrics", "curves", "stability", "plots",
     "DESIGNS", "planted_cpnet", "sample_ranking", "sample_swaps", "sample_comparisons", "flip_comparisons",
     "structural_hamming_distance", "edge_precision_recall", "cpt_agreement", "pairwise_accuracy",
     "optimum_hamming", "evaluate",
     "curve_verdict", "learning_curve", "plot_learning_curves",
-    "paper_data", "leave_one_out", "bootstrap_edge_frequencies", "plot_edge_stability",
+    "paper_data", "leave_one_out", "bootstrap_edge_frequencies",
+    "plot_learning_curves", "plot_edge_stability", "plot_robustness",
 ]

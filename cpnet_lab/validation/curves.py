@@ -1,8 +1,8 @@
 """Learning curves: each learner against planted nets as the training set grows.
 
 :func:`learning_curve` runs the experiment and returns one row per (learner, planted
-net, size); :func:`plot_learning_curves` draws the medians with inter-quartile bands
-(notebook 08's ``fig_learning_curves``).
+net, size); :func:`cpnet_lab.validation.plots.plot_learning_curves` draws the medians
+with inter-quartile bands (notebook 08's ``fig_learning_curves``).
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from cpnet_lab.validation.metrics import evaluate, pairwise_accuracy
 from cpnet_lab.validation.planted import DESIGNS, _noise_fraction, flip_comparisons, planted_cpnet, \
     sample_comparisons
 
-__all__ = ["PAPER_SIZE", "learning_curve", "curve_verdict", "plot_learning_curves"]
+__all__ = ["PAPER_SIZE", "learning_curve", "curve_verdict"]
 
 #: Training comparisons of the paper (10 trajectories, all pairs).
 PAPER_SIZE = 45
@@ -193,65 +193,4 @@ def curve_verdict(frame, n_variables: int = 9):
                  "high": float(n_variables * (n_variables - 1) // 2)})
     return pd.DataFrame(rows, columns=["learner", "quantity", "cells", "low", "high"])
 
-
-_METRIC_LABELS = {
-    "shd": "structural Hamming distance",
-    "recall": "edge recall",
-    "precision": "edge precision",
-    "cpt_agreement": "CPT agreement",
-    "accuracy": "held-out pairwise accuracy",
-    "optimum_hamming": "Hamming distance of optimum",
-}
-
-
-def plot_learning_curves(frame, metrics=("shd", "cpt_agreement", "accuracy", "optimum_hamming")):
-    """Plot learning curves: one row per design, one column per metric.
-
-    Parameters
-    ----------
-    frame : pandas.DataFrame
-        Rows of :func:`learning_curve` (several designs, noises and learners
-        may be concatenated).
-    metrics : sequence of str
-        Columns to plot.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-        Median over planted nets against the number of comparisons, with the
-        inter-quartile band; colour = learner, line style = noise level.
-    """
-    import matplotlib.pyplot as plt
-
-    missing = [m for m in metrics if m not in frame.columns]
-    if missing:
-        raise InputError(f"learning-curve frame has no column(s) {missing}")
-    designs = list(dict.fromkeys(frame["design"]))
-    learners = list(dict.fromkeys(frame["learner"]))
-    noises = sorted(set(frame["noise"]))
-    styles = ["-", "--", ":", "-."]
-    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    fig, axes = plt.subplots(len(designs), len(metrics), figsize=(3.6 * len(metrics), 3.0 * len(designs)),
-                             squeeze=False, constrained_layout=True)
-    for r, design in enumerate(designs):
-        for c, metric in enumerate(metrics):
-            ax = axes[r, c]
-            for li, learner in enumerate(learners):
-                for ni, noise in enumerate(noises):
-                    part = frame[(frame["design"] == design) & (frame["learner"] == learner)
-                                 & (frame["noise"] == noise)]
-                    if part.empty:
-                        continue
-                    grouped = part.groupby("n_comparisons")[metric]
-                    x = np.array(grouped.median().index, dtype=float)
-                    ax.plot(x, grouped.median().to_numpy(), styles[ni % len(styles)],
-                            color=colours[li % len(colours)], label=f"{learner}, noise {noise:g}")
-                    ax.fill_between(x, grouped.quantile(0.25).to_numpy(), grouped.quantile(0.75).to_numpy(),
-                                    color=colours[li % len(colours)], alpha=0.12, linewidth=0)
-            ax.set_xscale("log")
-            ax.set_title(f"{design}: {_METRIC_LABELS.get(metric, metric)}", fontsize=9)
-            ax.set_xlabel("training comparisons")
-            ax.grid(alpha=0.3)
-    axes[0, 0].legend(fontsize=7)
-    return fig
 

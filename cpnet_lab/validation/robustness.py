@@ -32,7 +32,7 @@ from cpnet_lab.errors import InputError
 from cpnet_lab.learning import EvidenceCounts, PreferenceDatabase
 from cpnet_lab.rng import make_rng
 
-__all__ = ["MAX_SUBJECTS", "RobustnessStudy", "robustness_study", "plot_robustness", "TOLERANCES"]
+__all__ = ["MAX_SUBJECTS", "RobustnessStudy", "robustness_study", "TOLERANCES"]
 
 #: Budget of one study, subjects.
 MAX_SUBJECTS = 20_000
@@ -208,32 +208,3 @@ def _add(counts: np.ndarray, grid: np.ndarray, window) -> None:
         counts[np.ix_(_within(grid, a1_low, a1_high), _within(grid, a2_low, a2_high))] += 1
 
 
-def plot_robustness(study: RobustnessStudy):
-    """Heat maps over (alpha1, alpha2): share of subjects with Fig. 6's structure, and with everything.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-    """
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), sharey=True)
-    step1 = study.alpha1[1] - study.alpha1[0] if len(study.alpha1) > 1 else 1.0
-    step2 = study.alpha2[1] - study.alpha2[0] if len(study.alpha2) > 1 else 1.0
-    extent = (study.alpha1[0] - step1 / 2, study.alpha1[-1] + step1 / 2,
-              study.alpha2[0] - step2 / 2, study.alpha2[-1] + step2 / 2)
-    panels = ((study.mean_mismatches, "mean edges by which Alg. 2 misses Fig. 6",
-               f"edges (mean of {study.n_subjects} subjects)", "magma_r", None),
-              (study.frequency, "share with Fig. 6, Table 2 and 000001111 exactly\n"
-               f"(max {study.frequency.max():.3f})", "share of subjects", "viridis", 1.0))
-    for ax, (values, title, label, cmap, top) in zip(axes, panels):
-        image = ax.imshow(values.T, origin="lower", aspect="auto", cmap=cmap, vmin=0, vmax=top,
-                          extent=extent)
-        ax.plot(*study.shipped, marker="*", color="red", markersize=12, linestyle="none",
-                label="shipped data set's (α1, α2)")
-        ax.set_xlabel("α1")
-        ax.set_title(title, fontsize=10)
-        fig.colorbar(image, ax=ax, label=label)
-    axes[0].set_ylabel("α2")
-    axes[0].legend(loc="lower right", fontsize=8)
-    return fig

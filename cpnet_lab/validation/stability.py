@@ -3,7 +3,7 @@
 :func:`paper_data` loads the reconstructed scored trajectories of Sec. 4;
 :func:`leave_one_out` scores each learner on the pairs of a held-out trajectory;
 :func:`bootstrap_edge_frequencies` counts how often each edge is learned over bootstrap
-resamples, and :func:`plot_edge_stability` draws those frequencies (notebook 08's
+resamples, and :func:`cpnet_lab.validation.plots.plot_edge_stability` draws those frequencies (notebook 08's
 ``fig_edge_stability``).
 """
 
@@ -19,7 +19,7 @@ from cpnet_lab.learning.arrays import Comparisons, _as_table, _binary_matrix, _i
 from cpnet_lab.learning.registry import LEARNERS, fit_learner
 from cpnet_lab.validation.metrics import pairwise_accuracy
 
-__all__ = ["paper_data", "leave_one_out", "bootstrap_edge_frequencies", "plot_edge_stability"]
+__all__ = ["paper_data", "leave_one_out", "bootstrap_edge_frequencies"]
 
 
 def _ranked_comparisons(outcomes: np.ndarray, beats: np.ndarray, attributes, keep) -> Comparisons | None:
@@ -224,37 +224,4 @@ def bootstrap_edge_frequencies(outcomes, judgments, attributes, learner: str = "
     frame.attrs["n_used"] = used
     return frame
 
-
-def plot_edge_stability(frequencies: dict):
-    """Heat maps of bootstrap edge frequencies, one panel per learner.
-
-    Parameters
-    ----------
-    frequencies : dict of str -> pandas.DataFrame
-        Outputs of :func:`bootstrap_edge_frequencies` by learner name.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-    """
-    import matplotlib.pyplot as plt
-
-    if not frequencies:
-        raise InputError("plot_edge_stability needs at least one frequency table")
-    fig, axes = plt.subplots(1, len(frequencies), figsize=(4.4 * len(frequencies) + 0.8, 4.0),
-                             squeeze=False, constrained_layout=True)
-    image = None
-    for ax, (name, table) in zip(axes[0], frequencies.items()):
-        image = ax.imshow(table.to_numpy(), vmin=0.0, vmax=1.0, cmap="viridis")
-        ax.set_xticks(range(table.shape[1]), list(table.columns), fontsize=8)
-        ax.set_yticks(range(table.shape[0]), list(table.index), fontsize=8)
-        ax.set_xlabel("child")
-        ax.set_ylabel("parent")
-        ax.set_title(f"{name} ({table.attrs.get('n_used', '?')} resamples)", fontsize=9)
-        for (i, j), value in np.ndenumerate(table.to_numpy()):
-            if value >= 0.05:
-                ax.text(j, i, f"{value:.2f}", ha="center", va="center", fontsize=6,
-                        color="black" if value > 0.6 else "white")
-    fig.colorbar(image, ax=axes[0].tolist(), shrink=0.8, label="edge frequency")
-    return fig
 
