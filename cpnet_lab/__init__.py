@@ -51,7 +51,25 @@ _FRONT_DOOR = {
     "learn_consistent_cpnet": "learning",
 }
 
-__all__ = ["STAGES", "CpnetLabError", "__version__", *_FRONT_DOOR]
+__all__ = ["STAGES", "CpnetLabError", "__version__", "stage_packages", *_FRONT_DOOR]
+
+
+def stage_packages() -> tuple:
+    """The stage subpackages, imported, in the order of :data:`STAGES`.
+
+    What the support layer is handed when it needs every stage (the errata
+    table, the series' stage table): only the front door names the stages.
+
+    Returns
+    -------
+    tuple of module
+
+    Examples
+    --------
+    >>> [p.__name__ for p in stage_packages()][:2]
+    ['cpnet_lab.arm', 'cpnet_lab.recordings']
+    """
+    return tuple(importlib.import_module(f"cpnet_lab.{stage}") for stage in STAGES)
 
 
 def __getattr__(name: str):

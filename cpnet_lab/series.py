@@ -127,13 +127,15 @@ def notebook_stages(path: Path) -> list[str]:
     return [stage for stage in cpnet_lab.STAGES if stage in used]
 
 
-def stage_table(directory: Path | None = None):
+def stage_table(directory: Path | None = None, stages=None):
     """The package's stages, what each does (its docstring) and the notebooks that use it.
 
     Parameters
     ----------
     directory : pathlib.Path, optional
         Where the notebooks are; default :func:`cpnet_lab.paths.notebooks_dir`.
+    stages : sequence of module, optional
+        The stage packages, in pipeline order; default :func:`cpnet_lab.stage_packages`.
 
     Returns
     -------
@@ -149,20 +151,20 @@ def stage_table(directory: Path | None = None):
     >>> table["stage"].tolist()[:2]
     ['cpnet_lab.arm', 'cpnet_lab.recordings']
     """
-    import importlib
-
     import pandas as pd
 
     import cpnet_lab
 
-    users = {stage: [] for stage in cpnet_lab.STAGES}
+    packages = cpnet_lab.stage_packages() if stages is None else tuple(stages)
+    users = {package.__name__.split(".", 1)[-1]: [] for package in packages}
     for path in _notebook_paths(directory):
         for stage in notebook_stages(path):
-            users[stage].append(path.name[:2])
+            users.setdefault(stage, []).append(path.name[:2])
     rows = []
-    for stage in cpnet_lab.STAGES:
-        doc = (importlib.import_module(f"cpnet_lab.{stage}").__doc__ or "").strip()
-        rows.append({"stage": f"cpnet_lab.{stage}", "what it does": doc.splitlines()[0] if doc else "",
+    for package in packages:
+        doc = (package.__doc__ or "").strip()
+        stage = package.__name__.split(".", 1)[-1]
+        rows.append({"stage": package.__name__, "what it does": doc.splitlines()[0] if doc else "",
                      "notebooks": ", ".join(users[stage])})
     return pd.DataFrame(rows, columns=["stage", "what it does", "notebooks"])
 

@@ -106,3 +106,55 @@ def test_no_issue_numbers_in_api_docs():
     offenders = {str(p.relative_to(PACKAGE)): pattern.findall(p.read_text(encoding="utf-8"))
                  for p in _modules()}
     assert not {k: v for k, v in offenders.items() if v}, "tracker references in the package"
+
+
+def _module_name(path: Path) -> str:
+    parts = path.relative_to(PACKAGE.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _import_graph():
+    """``{module: {imported cpnet_lab modules}}`` from every import statement, lazy ones included."""
+    modules = {_module_name(p): p for p in _modules()}
+    graph = {name: set() for name in modules}
+    for name, path in modules.items():
+        package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            targets = []
+            if isinstance(node, ast.Import):
+                targets = [alias.name for alias in node.names]
+            elif isinstance(node, ast.ImportFrom):
+                base = node.module or ""
+                if node.level:
+                    anchor = package.split(".")[:len(package.split(".")) - node.level + 1]
+                    base = ".".join([*anchor, *([node.module] if node.module else [])])
+                targets = [f"{base}.{alias.name}" if f"{base}.{alias.name}" in modules else base
+                           for alias in node.names]
+            for target in targets:
+                while target and target not in modules:       # `import a.b.c` names a.b.c; keep the known part
+                    target = target.rpartition(".")[0]
+                if target and target != name:
+                    graph[name].add(target)
+    return graph
+
+
+def test_the_import_graph_has_no_cycle():
+    import networkx as nx
+
+    graph = nx.DiGraph([(a, b) for a, targets in _import_graph().items() for b in targets])
+    cycles = [sorted(c) for c in nx.strongly_connected_components(graph) if len(c) > 1]
+    assert cycles == [], f"import cycles: {cycles}"
+
+
+def test_the_import_graph_sees_lazy_imports():
+    graph = _import_graph()
+    assert "cpnet_lab.errors" in graph["cpnet_lab.learning.options"]
+    assert "cpnet_lab" in graph["cpnet_lab.errata"]            # the lazy hand-over of the stages
+
+
+@pytest.mark.parametrize("module", ["errata.py", "series.py"])
+def test_the_collectors_name_no_stage(module):
+    """errata and series are handed the stages (cpnet_lab.stage_packages); they import none by name."""
+    text = (PACKAGE / module).read_text(encoding="utf-8")
+    assert not re.search(r"import_module\(f?[\"']cpnet_lab\.", text)
+    assert "stage_packages()" in text

@@ -283,8 +283,10 @@ def simulated_set():
 @pytest.fixture
 def two_recordings(monkeypatch):
     """Shrink the data set's recording list to two entries (fast simulated sets)."""
-    short = dataset.raw_recordings()[:2]
-    monkeypatch.setattr(dataset, "raw_recordings", lambda: short)
+    from cpnet_lab.reproduction import reconstruction
+
+    short = reconstruction.raw_recordings()[:2]
+    monkeypatch.setattr(reconstruction, "raw_recordings", lambda: short)
     return short
 
 

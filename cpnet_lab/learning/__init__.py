@@ -62,12 +62,12 @@ from cpnet_lab.learning.preferences import (
 from cpnet_lab.learning import exact, options
 from cpnet_lab.learning.exact import exact_threshold
 from cpnet_lab.learning.options import (
-    LearningOptions, OPTION_CHOICES, resolve_options, options_frame,
+    LearningOptions, OPTION_CHOICES, resolve_options, options_frame, value_pairs,
 )
 from cpnet_lab.learning import structure, definitions, counts, alg3, learner, explain, plots
 from cpnet_lab.learning.structure import Structure, structure_label, edge_set
 from cpnet_lab.learning.definitions import (
-    value_pairs, value_pair_subset, unconditional_evidence, conditional_subset,
+    value_pair_subset, unconditional_evidence, conditional_subset,
     conditional_evidence, g1, g2, g3, learn_structure_loop,
 )
 from cpnet_lab.learning.counts import (

@@ -16,9 +16,9 @@ import numpy as np
 
 from cpnet_lab.errors import LearningError
 from cpnet_lab.learning._docs import fill_doc
-from cpnet_lab.learning.definitions import _READINGS, check_database, value_pairs
+from cpnet_lab.learning.definitions import check_database
 from cpnet_lab.learning.exact import RatioScale, exact_threshold, to_floats
-from cpnet_lab.learning.options import LearningOptions, resolve_options
+from cpnet_lab.learning.options import _READINGS, LearningOptions, resolve_options, value_pairs
 from cpnet_lab.learning.preferences import PreferenceDatabase
 from cpnet_lab.learning.structure import Structure, draw_edges, structure_label, parents_of
 

@@ -29,15 +29,12 @@ import numpy as np
 from cpnet_lab.errors import LearningError
 from cpnet_lab.learning._docs import fill_doc
 from cpnet_lab.learning.exact import exact_threshold, exceeds, ratio, to_floats
-from cpnet_lab.learning.options import LearningOptions, resolve_options
+from cpnet_lab.learning.options import _READINGS, LearningOptions, resolve_options, value_pairs
 from cpnet_lab.learning.preferences import PreferenceDatabase
 from cpnet_lab.learning.structure import Structure, draw_edges
 
-__all__ = ["value_pairs", "value_pair_subset", "unconditional_evidence", "conditional_subset",
+__all__ = ["value_pair_subset", "unconditional_evidence", "conditional_subset",
            "conditional_evidence", "g1", "g2", "g3", "learn_structure_loop", "check_database"]
-
-_READINGS = ("unordered", "ordered")
-
 
 def check_database(db) -> PreferenceDatabase:
     """``db`` if it is a PreferenceDatabase with at least two comparisons, else LearningError."""
@@ -46,28 +43,6 @@ def check_database(db) -> PreferenceDatabase:
     if len(db) < 2:
         raise LearningError(f"learning needs at least two comparisons, the database has {len(db)}")
     return db
-
-
-def value_pairs(reading: str = "unordered") -> list[tuple[int, int]]:
-    """The value pairs ``(Pm, P'm)`` of a binary attribute under a Definition 1 reading.
-
-    Parameters
-    ----------
-    reading : {"unordered", "ordered"}
-        ``"unordered"``: one pair, either side may win; ``"ordered"``: both orders.
-
-    Returns
-    -------
-    list of (int, int)
-
-    Examples
-    --------
-    >>> value_pairs(), value_pairs("ordered")
-    ([(0, 1)], [(0, 1), (1, 0)])
-    """
-    if reading not in _READINGS:
-        raise LearningError(f"pair_reading={reading!r} is not one of {_READINGS}")
-    return [(0, 1)] if reading == "unordered" else [(0, 1), (1, 0)]
 
 
 def _in_pair(b: int, w: int, pair, reading: str) -> bool:

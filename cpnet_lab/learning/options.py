@@ -16,7 +16,10 @@ import numpy as np
 from cpnet_lab.errors import LearningError
 from cpnet_lab.learning.exact import exact_threshold
 
-__all__ = ["LearningOptions", "OPTION_CHOICES", "resolve_options", "options_frame"]
+__all__ = ["LearningOptions", "OPTION_CHOICES", "resolve_options", "options_frame", "value_pairs"]
+
+#: The Definition 1 readings of a value pair (``LearningOptions.pair_reading``).
+_READINGS = ("unordered", "ordered")
 
 
 def _option(default, allowed, erratum: str, doc: str, shown=None):
@@ -168,3 +171,25 @@ def options_frame():
              "erratum": f.metadata["erratum"], "meaning": f.metadata["doc"]}
             for f in fields(LearningOptions)]
     return pd.DataFrame(rows).set_index("option")
+
+
+def value_pairs(reading: str = "unordered") -> list[tuple[int, int]]:
+    """The value pairs ``(Pm, P'm)`` of a binary attribute under a Definition 1 reading.
+
+    Parameters
+    ----------
+    reading : {"unordered", "ordered"}
+        ``"unordered"``: one pair, either side may win; ``"ordered"``: both orders.
+
+    Returns
+    -------
+    list of (int, int)
+
+    Examples
+    --------
+    >>> value_pairs(), value_pairs("ordered")
+    ([(0, 1)], [(0, 1), (1, 0)])
+    """
+    if reading not in _READINGS:
+        raise LearningError(f"pair_reading={reading!r} is not one of {_READINGS}")
+    return [(0, 1)] if reading == "unordered" else [(0, 1), (1, 0)]

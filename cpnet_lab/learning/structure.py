@@ -16,7 +16,7 @@ import networkx as nx
 import numpy as np
 
 from cpnet_lab.errors import LearningError
-from cpnet_lab.learning.options import LearningOptions
+from cpnet_lab.learning.options import LearningOptions, value_pairs
 
 __all__ = ["Structure", "structure_label", "edge_set", "draw_edges"]
 
@@ -98,7 +98,6 @@ class Structure:
         pandas.DataFrame
         """
         import pandas as pd
-        from cpnet_lab.learning.definitions import value_pairs
 
         pairs = value_pairs(self.options.pair_reading)
         rows = []

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from cpnet_lab.reproduction import published, feasibility, subject, reconstruction, search, dataset
+from cpnet_lab.reproduction import published, feasibility, subject, reconstruction, search, targets, dataset
 from cpnet_lab.reproduction.dataset import (
     TABLE1_OUTCOMES, TABLE1_PAIRS, FIG4, FIG6_PARENTS, TABLE2_ROWS, PAPER_OPTIMUM, OUTCOMES, NAMES,
     SCORES, JUDGMENTS, ALPHA1, ALPHA2, SEARCH_SEED, SUBJECT, database, orders_hold, reproduction_window,
@@ -31,7 +31,7 @@ from cpnet_lab.reproduction.explorer import (
 
 
 
-__all__ = ['published', 'feasibility', 'subject', 'reconstruction', 'search', 'dataset', 'sources',
+__all__ = ['published', 'feasibility', 'subject', 'reconstruction', 'search', 'targets', 'dataset', 'sources',
            'SOURCES', 'RECORDED_SOURCES', 'SIMULATED_SEED', 'RecordedSet', 'recorded_trajectories',
            'DataSet', 'load_data', 'pipeline', 'compare', 'plots', 'explorer', 'TABLE1_OUTCOMES', 'TABLE1_PAIRS',
            'FIG4', 'FIG6_PARENTS', 'TABLE2_ROWS', 'PAPER_OPTIMUM', 'OUTCOMES', 'NAMES', 'SCORES',

@@ -4,8 +4,9 @@ A facade over :mod:`~cpnet_lab.reproduction.published` (what the paper
 prints), :mod:`~cpnet_lab.reproduction.reconstruction` (the ten reaches and
 45 judgments), :mod:`~cpnet_lab.reproduction.subject` (the synthetic judge),
 :mod:`~cpnet_lab.reproduction.feasibility` (does the learner reproduce the
-paper, and where) and :mod:`~cpnet_lab.reproduction.search` (how the data set
-was found).  Its :data:`ERRATA` record what the reconstruction is and what it
+paper, and where), :mod:`~cpnet_lab.reproduction.search` (how the data set
+was found) and :mod:`~cpnet_lab.reproduction.targets` (the subject's targets on
+the recordings).  Its :data:`ERRATA` record what the reconstruction is and what it
 achieves; every number in them is checked by ``tests/test_dataset.py``.
 
 Examples
@@ -16,8 +17,6 @@ True
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 from cpnet_lab.errata import Erratum
 from cpnet_lab.reproduction.feasibility import (
@@ -34,6 +33,7 @@ from cpnet_lab.reproduction.reconstruction import (
 )
 from cpnet_lab.reproduction.search import TARGETS, SearchResult, search_dataset
 from cpnet_lab.reproduction.subject import Subject, human_likeness, summarise
+from cpnet_lab.reproduction.targets import SubjectTargets, subject_targets
 
 __all__ = ["TABLE1_OUTCOMES", "TABLE1_PAIRS", "FIG4", "FIG4_ORDER", "FIG6_PARENTS", "TABLE2_ROWS",
            "PAPER_OPTIMUM", "REQUIRED_ORDERS", "orders_hold", "OUTCOMES", "NAMES", "JUDGMENTS", "SCORES",
@@ -44,72 +44,6 @@ __all__ = ["TABLE1_OUTCOMES", "TABLE1_PAIRS", "FIG4", "FIG4_ORDER", "FIG6_PARENT
            "reproduction_distance", "TARGETS", "SearchResult", "search_dataset", "Subject",
            "human_likeness", "summarise", "SubjectTargets", "subject_targets", "ERRATA"]
 
-
-@dataclass
-class SubjectTargets:
-    """The three targets of the judged data set, computed from the recordings.
-
-    Attributes
-    ----------
-    summary : JudgmentSummary
-        Optimum wins, agreement, log-likelihood, its percentile, Kendall tau.
-    frame : pandas.DataFrame
-        One row per trajectory: code, human-likeness (mm), wins.
-    fitted_scale : float
-        Maximum-likelihood noise scale of the judgments, mm.
-    source : str
-        Where the trajectories came from (``"raw"`` or ``"simulated"``).
-    """
-
-    summary: object
-    frame: object
-    fitted_scale: float
-    source: str
-
-    def table(self):
-        """The targets as a DataFrame: value, target, met."""
-        import pandas as pd
-
-        s = self.summary
-        return pd.DataFrame({
-            "value": [s.optimum_wins, round(s.agreement, 4), round(s.percentile, 1)],
-            "target": [f">= {TARGETS['optimum_wins']} of 9", f">= {TARGETS['agreement']:.0%}",
-                       f">= {TARGETS['percentile']:g}th percentile"],
-            "met": [s.optimum_wins >= TARGETS["optimum_wins"], s.agreement >= TARGETS["agreement"],
-                    s.percentile >= TARGETS["percentile"]],
-        }, index=["optimum wins", "agreement with human-likeness", "log-likelihood percentile"])
-
-
-def subject_targets(source: str = "auto", directory=None, draws: int = 2000, seed: int = 0) -> SubjectTargets:
-    """Human-likeness of each recording and the three targets of the judgments.
-
-    Parameters
-    ----------
-    source : {"auto", "raw", "simulated"}
-        Where the recordings come from (:func:`cpnet_lab.reproduction.sources.recorded_trajectories`).
-    directory : path, optional
-    draws, seed : int
-        Simulated subjects for the log-likelihood percentile.
-
-    Returns
-    -------
-    SubjectTargets
-    """
-    import numpy as np
-    import pandas as pd
-
-    from cpnet_lab.reproduction.sources import load_data, recorded_trajectories
-
-    recorded = recorded_trajectories(source, directory)
-    data = load_data(recorded.source, directory) if recorded.source == "raw" else load_data("dataset")
-    h = np.array([human_likeness(t) for t in recorded.trajectories])
-    index = {n: k for k, n in enumerate(recorded.names)}
-    judgments = [(index[b], index[w]) for b, w in data.judgments]
-    summary = summarise(SUBJECT, h, judgments, recorded.patterns.index(PAPER_OPTIMUM), draws, seed)
-    wins_of = np.bincount([b for b, _ in judgments], minlength=len(h))
-    frame = pd.DataFrame({"code": list(recorded.patterns), "human-likeness (mm)": np.round(h, 2),
-                          "wins": wins_of}, index=pd.Index(recorded.names, name="trajectory"))
-    return SubjectTargets(summary, frame, SUBJECT.fit(h, judgments).scale, recorded.source)
 
 ERRATA = (
     Erratum(

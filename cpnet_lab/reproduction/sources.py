@@ -180,7 +180,7 @@ def _database(outcomes: dict, judgments) -> PreferenceDatabase:
 
 
 def _raw_listing(directory: Path):
-    from cpnet_lab.reproduction import dataset as reconstruction      # the facade: tests may patch it
+    from cpnet_lab.reproduction import reconstruction
 
     scores_path = directory / reconstruction.RAW_SCORES_FILE
     rows = read_scores(scores_path)
@@ -363,7 +363,7 @@ def recorded_trajectories(source: str = "auto", directory=None, seed: int = SIMU
     from cpnet_lab.recordings import readers as recording
     from cpnet_lab.recordings import simulate
     from cpnet_lab.recordings.synthetic_robustness import ROBUST_ACCEPTANCE
-    from cpnet_lab.reproduction import dataset as reconstruction      # the facade: tests may patch it
+    from cpnet_lab.reproduction import reconstruction
 
     source, directory = _resolve(source, directory, "simulated", RECORDED_SOURCES, PlanningError)
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
