@@ -6,9 +6,11 @@ explicit reason if its module is absent.
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from cpnet_lab import learning as L
+from cpnet_lab.learning import PreferenceDatabase
 from cpnet_lab import validation as v
 from cpnet_lab.errors import InputError, LearningError
 from cpnet_lab.rng import make_rng
@@ -91,26 +93,25 @@ def test_alg2_runs_through_the_same_interface():
     assert set(frame["learner"]) == {"alg2", "consistency"} and len(frame) == 8
 
 
-def test_paper_data_reads_the_dataset_module_and_refuses_an_empty_one(monkeypatch):
-    from cpnet_lab.reproduction import dataset
-    monkeypatch.setattr(dataset, "OUTCOMES", ())
-    with pytest.raises(InputError, match="no reconstructed data set"):
-        v.paper_data()
-    outcomes = ("000000111", "000001111", "111111111", "111110000")
-    monkeypatch.setattr(dataset, "OUTCOMES", outcomes)
-    monkeypatch.setattr(dataset, "NAMES", ("T1", "T4", "T3", "T2"))
-    monkeypatch.setattr(dataset, "SCORES", (4, 3, 2, 1))
-    monkeypatch.setattr(dataset, "ALPHA1", 0.1)
-    monkeypatch.setattr(dataset, "ALPHA2", 0.5)
-    from cpnet_lab.learning import PreferenceDatabase
-    monkeypatch.setattr(dataset, "database", lambda *a, **k: PreferenceDatabase.from_scores(outcomes, (4, 3, 2, 1)))
-    paper = v.paper_data()
+def test_paper_data_is_a_view_over_a_data_set_and_refuses_anything_else():
+    from cpnet_lab.reproduction import dataset, sources
+
+    shipped = v.paper_data()
+    loaded = sources.load_data("dataset")
+    assert shipped["names"] == list(loaded.names) and len(shipped["judgments"]) == len(loaded.database)
+    with pytest.raises(InputError, match="DataSet"):
+        v.paper_data({"outcomes": []})
+    names, outcomes = ("T1", "T4", "T3", "T2"), ("000000111", "000001111", "111111111", "111110000")
+    judgments = tuple((names[i], names[j]) for i in range(4) for j in range(i + 1, 4))
+    small = sources.DataSet(names, dict(zip(names, outcomes)), np.array([4.0, 3.0, 2.0, 1.0]), judgments,
+                            PreferenceDatabase.from_scores(outcomes, (4, 3, 2, 1)), "dataset", ())
+    paper = v.paper_data(small)
     assert paper["outcomes"].shape == (4, 9) and paper["outcomes"][2].sum() == 9
     assert sorted(map(tuple, paper["judgments"].tolist())) == [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)]
     by_pairs = v.leave_one_out(paper["outcomes"], paper["judgments"], paper["attributes"], learners=("consistency",))
     by_scores = v.leave_one_out(paper["outcomes"], paper["scores"], paper["attributes"], learners=("consistency",))
     assert by_pairs["accuracy"].tolist() == by_scores["accuracy"].tolist()
-    assert paper["alg2_options"] == {"alpha1": 0.1, "alpha2": 0.5}
+    assert paper["alg2_options"] == {"alpha1": float(dataset.ALPHA1), "alpha2": float(dataset.ALPHA2)}
     loo = v.leave_one_out(paper["outcomes"], paper["scores"], paper["attributes"], learners=("consistency",),
                           names=paper["names"])
     assert list(loo["left_out"]) == ["T1", "T4", "T3", "T2"]

@@ -15,7 +15,7 @@ from cpnet_lab.reproduction.sources import (
 )
 from cpnet_lab.reproduction import pipeline
 from cpnet_lab.reproduction.pipeline import (
-    Reproduction, reproduce_paper, load_raw_database,
+    Reproduction, reproduce_paper,
 )
 from cpnet_lab.reproduction import compare
 from cpnet_lab.reproduction.compare import (
@@ -38,6 +38,6 @@ __all__ = ['published', 'feasibility', 'subject', 'reconstruction', 'search', 't
            'JUDGMENTS', 'ALPHA1', 'ALPHA2', 'SEARCH_SEED', 'SUBJECT', 'database', 'orders_hold',
            'reproduction_window', 'reproduction_distance', 'Window', 'Check', 'check_reproduction',
            'SearchResult', 'search_dataset', 'Subject', 'human_likeness', 'summarise', 'Reproduction',
-           'reproduce_paper', 'load_raw_database', 'PHASE_CLASSES', 'structure_class', 'PhaseMap',
+           'reproduce_paper', 'PHASE_CLASSES', 'structure_class', 'PhaseMap',
            'phase_map', 'plot_alpha_phase_map', 'options_table', 'table2_comparison', 'plot_table2', 'options_summary',
            'Rendering', 'render', 'AlphaExplorer', 'alpha_explorer']

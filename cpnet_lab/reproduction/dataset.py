@@ -29,9 +29,10 @@ from cpnet_lab.reproduction.published import (
 from cpnet_lab.reproduction.reconstruction import (
     ALPHA1, ALPHA2, JUDGMENTS, KINDS, NAMES, OUTCOMES, RANKING_ALPHA1, RANKING_ALPHA2, RANKING_NAMES,
     RANKING_OUTCOMES, RANKING_SCORES, RAW_JUDGMENTS_FILE, RAW_SCORES_FILE, RAW_SET, SCORES, SEARCH_SEED,
-    SEEDS, SUBJECT, database, raw_recordings, stored, wins,
+    SEEDS, SUBJECT, raw_recordings, stored, wins,
 )
 from cpnet_lab.reproduction.search import TARGETS, SearchResult, search_dataset
+from cpnet_lab.reproduction.sources import load_data
 from cpnet_lab.reproduction.subject import Subject, human_likeness, summarise
 from cpnet_lab.reproduction.targets import SubjectTargets, subject_targets
 
@@ -43,6 +44,36 @@ __all__ = ["TABLE1_OUTCOMES", "TABLE1_PAIRS", "FIG4", "FIG4_ORDER", "FIG6_PARENT
            "check_reproduction", "check_learned", "Window", "Distance", "reproduction_window",
            "reproduction_distance", "TARGETS", "SearchResult", "search_dataset", "Subject",
            "human_likeness", "summarise", "SubjectTargets", "subject_targets", "ERRATA"]
+
+
+def database(kind="judgments", names=None):
+    """A view: the database of ``load_data("dataset", kind=kind)``, or of a best-first ranking.
+
+    :func:`cpnet_lab.reproduction.sources.load_data` is the one way to the
+    shipped data sets; this is its ``.database`` for the stored sets.
+
+    Parameters
+    ----------
+    kind : {"judgments", "ranking"} or sequence of outcomes
+        A stored set, or a best-first ranking of outcomes (every pair by rank).
+    names : sequence of str, optional
+        Labels of a given ranking.
+
+    Returns
+    -------
+    PreferenceDatabase
+        Labelled with the reaches' names.
+
+    Examples
+    --------
+    >>> len(database()), len(database("ranking")), len(database(["11", "10", "00"]))
+    (45, 45, 3)
+    """
+    if not isinstance(kind, str):
+        from cpnet_lab.learning import PreferenceDatabase
+
+        return PreferenceDatabase.from_ranking(list(kind), names=names)
+    return load_data("dataset", kind=kind).database
 
 
 ERRATA = (

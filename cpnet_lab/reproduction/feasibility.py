@@ -18,8 +18,8 @@ learned once per data set.
 
 Examples
 --------
->>> from cpnet_lab.reproduction import feasibility, reconstruction
->>> db = reconstruction.database()
+>>> from cpnet_lab.reproduction import feasibility, reconstruction, sources
+>>> db = sources.load_data("dataset").database
 >>> feasibility.check_reproduction(db, reconstruction.ALPHA1, reconstruction.ALPHA2).ok
 True
 >>> window = feasibility.reproduction_window(db)

@@ -30,7 +30,7 @@ from cpnet_lab.reproduction import reconstruction
 from cpnet_lab.reproduction.published import TABLE1_PAIRS
 from cpnet_lab.reproduction.sources import SOURCES, load_data
 
-__all__ = ["Reproduction", "reproduce_paper", "load_raw_database", "ERRATA"]
+__all__ = ["Reproduction", "reproduce_paper", "ERRATA"]
 
 
 @dataclass
@@ -70,19 +70,6 @@ class Reproduction:
     def learned(self):
         """The full learning result (structure, CPTs, diagnostics) behind :attr:`cpnet`."""
         return self.cpnet.diagnostics
-
-
-def load_raw_database(directory: Path | None = None):
-    """The raw recordings' codes and the judgments database (:func:`~cpnet_lab.reproduction.sources.load_data`).
-
-    Returns
-    -------
-    outcomes : dict
-        ``{name: pattern}`` in file order.
-    database : PreferenceDatabase
-    """
-    data = load_data("raw", directory)
-    return data.outcomes, data.database
 
 
 def _alpha(name: str, value) -> float:

@@ -18,13 +18,14 @@ returns this set):
   contains :data:`ALPHA1`, :data:`ALPHA2` (the window's recommended point).
 
 The earlier ranking-based reconstruction (one total ranking, scores 10..1) is
-kept for comparison: ``database("ranking")``.
+kept for comparison: ``stored("ranking")``.  The one way to these sets as
+preference databases is :func:`cpnet_lab.reproduction.sources.load_data`.
 
 Examples
 --------
 >>> from cpnet_lab.reproduction import reconstruction
->>> len(reconstruction.database()), len(reconstruction.database("ranking"))
-(45, 45)
+>>> [len(reconstruction.stored(kind)[3]) for kind in reconstruction.KINDS]
+[45, 45]
 >>> reconstruction.OUTCOMES[0]
 '000001111'
 """
@@ -34,12 +35,11 @@ from __future__ import annotations
 import numpy as np
 
 from cpnet_lab.errors import InputError
-from cpnet_lab.learning import PreferenceDatabase
 from cpnet_lab.reproduction.subject import Subject
 
 __all__ = ["SUBJECT", "SEARCH_SEED", "OUTCOMES", "NAMES", "JUDGMENTS", "SCORES", "SEEDS", "ALPHA1",
            "ALPHA2", "RANKING_OUTCOMES", "RANKING_NAMES", "RANKING_SCORES", "RANKING_ALPHA1",
-           "RANKING_ALPHA2", "KINDS", "stored", "database", "wins", "RAW_SET", "RAW_SCORES_FILE",
+           "RANKING_ALPHA2", "KINDS", "stored", "wins", "RAW_SET", "RAW_SCORES_FILE",
            "RAW_JUDGMENTS_FILE", "raw_recordings"]
 
 #: The synthetic subject: Bradley-Terry over human-likeness, noise scale 15 mm.
@@ -107,28 +107,6 @@ def stored(kind: str = "judgments"):
         return NAMES, OUTCOMES, SCORES, JUDGMENTS
     pairs = tuple((RANKING_NAMES[i], RANKING_NAMES[j]) for i in range(10) for j in range(i + 1, 10))
     return RANKING_NAMES, RANKING_OUTCOMES, RANKING_SCORES, pairs
-
-
-def database(kind="judgments", names=None) -> PreferenceDatabase:
-    """The 45 comparisons of a stored data set (labelled), or of a best-first ranking.
-
-    Parameters
-    ----------
-    kind : {"judgments", "ranking"} or sequence of outcomes
-        A stored set, or a best-first ranking of outcomes (every pair by rank).
-    names : sequence of str, optional
-        Labels of a given ranking.
-
-    Returns
-    -------
-    PreferenceDatabase
-    """
-    if not isinstance(kind, str):
-        return PreferenceDatabase.from_ranking(list(kind), names=names)
-    names_, outcomes, _, judgments = stored(kind)
-    code = dict(zip(names_, outcomes))
-    return PreferenceDatabase([code[b] for b, _ in judgments], [code[w] for _, w in judgments],
-                              labels=list(judgments))
 
 
 #: Name of the recording set the raw-data script writes for this data set.

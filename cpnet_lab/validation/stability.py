@@ -1,6 +1,6 @@
 """Stability on the paper's ten trajectories: leave-one-out accuracy and bootstrap edges.
 
-:func:`paper_data` loads the reconstructed scored trajectories of Sec. 4;
+:func:`paper_data` is the reconstructed judged trajectories of Sec. 4 as arrays;
 :func:`leave_one_out` scores each learner on the pairs of a held-out trajectory;
 :func:`bootstrap_edge_frequencies` counts how often each edge is learned over bootstrap
 resamples, and :func:`cpnet_lab.validation.plots.plot_edge_stability` draws those frequencies (notebook 08's
@@ -12,8 +12,9 @@ from __future__ import annotations
 import numpy as np
 
 from cpnet_lab.errors import InputError, LearningError
-from cpnet_lab.learning import as_outcome, outcome_string
+from cpnet_lab.learning import as_outcome
 from cpnet_lab.reproduction import dataset
+from cpnet_lab.reproduction.sources import DataSet, load_data
 from cpnet_lab.rng import make_rng
 from cpnet_lab.learning.arrays import Comparisons, _as_table, _binary_matrix, _integer, to_preference_database
 from cpnet_lab.learning.registry import LEARNERS, fit_learner
@@ -70,31 +71,46 @@ def _judged(outcomes, judgments, attributes):
     return _binary_matrix(outcomes, len(attributes), "outcomes"), beats, attributes
 
 
-def paper_data() -> dict:
-    """The reconstructed ten trajectories of Sec. 4 and Alg. 2's recommended thresholds.
+def paper_data(data=None) -> dict:
+    """The ten judged trajectories of Sec. 4 as arrays, and Alg. 2's recommended thresholds.
+
+    A view over :func:`cpnet_lab.reproduction.sources.load_data`, the one way to
+    the shipped reaches.
+
+    Parameters
+    ----------
+    data : cpnet_lab.reproduction.sources.DataSet, optional
+        Default ``load_data("dataset")``, the reconstructed data set.
 
     Returns
     -------
     dict
-        ``outcomes`` (int8 array, shape (10, 9)), ``judgments`` (int array,
-        shape (45, 2): the subject's (better, worse) indices into ``outcomes``),
-        ``scores`` (shape (10,), wins), ``names``, ``attributes`` (``P1..P9``) and
+        ``outcomes`` (int8 array, shape (k, n)), ``judgments`` (int array,
+        shape (m, 2): the (better, worse) indices into ``outcomes``),
+        ``scores`` (shape (k,)), ``names``, ``attributes`` (``P1..Pn``) and
         ``alg2_options`` (``alpha1``, ``alpha2`` of :mod:`cpnet_lab.reproduction.dataset`).
 
     Raises
     ------
     InputError
-        If :mod:`cpnet_lab.reproduction.dataset` does not define the data set yet.
+        ``data`` is not a DataSet.
+
+    Examples
+    --------
+    >>> paper = paper_data()
+    >>> paper["outcomes"].shape, paper["judgments"].shape, paper["names"][0]
+    ((10, 9), (45, 2), 'T4')
     """
-    if not dataset.OUTCOMES or not dataset.SCORES or dataset.ALPHA1 is None or dataset.ALPHA2 is None:
-        raise InputError("cpnet_lab.reproduction.dataset defines no reconstructed data set yet "
-                         "(OUTCOMES, SCORES, ALPHA1, ALPHA2 are empty)")
-    attributes = tuple(f"P{i}" for i in range(1, 10))
-    outcomes = np.array([as_outcome(o, len(attributes)) for o in dataset.OUTCOMES], dtype=np.int8)
-    index = {outcome_string(o): i for i, o in enumerate(outcomes)}
-    judgments = np.array([(index[b], index[w]) for b, w in dataset.database().pairs()], dtype=int)
-    return {"outcomes": outcomes, "judgments": judgments, "scores": np.asarray(dataset.SCORES, dtype=float),
-            "names": list(dataset.NAMES), "attributes": attributes,
+    data = load_data("dataset") if data is None else data
+    if not isinstance(data, DataSet):
+        raise InputError(f"paper_data needs a DataSet from load_data, got {type(data).__name__}")
+    attributes = tuple(data.database.attributes)
+    names = list(data.names)
+    outcomes = np.array([as_outcome(data.outcomes[n], len(attributes)) for n in names], dtype=np.int8)
+    index = {n: i for i, n in enumerate(names)}
+    judgments = np.array([(index[b], index[w]) for b, w in data.judgments], dtype=int).reshape(-1, 2)
+    return {"outcomes": outcomes, "judgments": judgments, "scores": np.asarray(data.scores, dtype=float),
+            "names": names, "attributes": attributes,
             "alg2_options": {"alpha1": float(dataset.ALPHA1), "alpha2": float(dataset.ALPHA2)}}
 
 
