@@ -7,7 +7,7 @@ from cpnet_lab.errors import DataFileError, InputError, PlanningError
 from cpnet_lab.recordings import simulate
 from cpnet_lab.reproduction import (check_reproduction, load_data, recorded_trajectories, reproduce_paper,
                                     reproduction_window, search_dataset, Subject)
-from cpnet_lab.reproduction.reconstruction import database
+from cpnet_lab.reproduction.dataset import database
 from cpnet_lab.reproduction.sources import read_judgments, read_scores
 from cpnet_lab.validation.robustness import robustness_study
 
@@ -15,8 +15,8 @@ from cpnet_lab.validation.robustness import robustness_study
 
 
 @pytest.mark.parametrize("call, error, fragment", [
-    (lambda: reproduce_paper("0.3"), InputError, "alpha1 must be a number in .* got '0.3'"),
-    (lambda: reproduce_paper(0.2, True), InputError, "alpha2 must be a number in .* got True"),
+    (lambda: reproduce_paper("0.3"), InputError, "alpha1 must be a number in .* got the str '0.3'"),
+    (lambda: reproduce_paper(0.2, True), InputError, "alpha2 must be a number in .* got the bool True"),
     (lambda: reproduce_paper(source="web"), InputError, "source must be one of .* got 'web'"),
     (lambda: reproduce_paper(source="dataset", kind="scores"), InputError, "kind must be one of .* 'scores'"),
     (lambda: load_data(source=None), InputError, "source must be one of .* got None"),

@@ -39,7 +39,7 @@ def test_reproduce_options_and_bad_input():
         reproduce_paper(source="web")
 
 @pytest.mark.parametrize("kwargs, fragment", [
-    ({"alpha1": "0.3"}, "alpha1 must be a number in \\[0, 1\\], got '0.3'"),
+    ({"alpha1": "0.3"}, "alpha1 must be a number in \\[0, 1\\], got the str '0.3'"),
     ({"alpha2": float("nan")}, "alpha2 must be a number"),
     ({"alpha1": True}, "alpha1 must be a number"),
     ({"alpha2": 1.5}, "alpha2 must be a number"),

@@ -4,13 +4,15 @@ Modules: :mod:`~cpnet_lab.arm.dh` (eq. 1–2, forward kinematics, Jacobians),
 :mod:`~cpnet_lab.arm.arms` (the two D–H tables), :mod:`~cpnet_lab.arm.model`
 (the Pinocchio model), :mod:`~cpnet_lab.arm.ik` (damped least squares, any
 chain), :mod:`~cpnet_lab.arm.closed_form` (the KR210's closed form) and
-:mod:`~cpnet_lab.arm.drawing` (Figs. 1–2).  Import from here:
+:mod:`~cpnet_lab.arm.drawing` (Figs. 1–2), and :mod:`~cpnet_lab.arm.minimum_jerk`
+(Flash & Hogan's minimum-jerk law and via-point spline, used by every later stage).  Import from here:
 ``from cpnet_lab.arm import KR210, forward_kinematics, kr210_ik``.
 """
 
 from __future__ import annotations
 
-from cpnet_lab.arm import dh, arms, model, ik, closed_form, drawing
+from cpnet_lab.arm import dh, arms, model, ik, closed_form, drawing, minimum_jerk
+from cpnet_lab.arm.minimum_jerk import minimum_jerk_progress, minimum_jerk_spline
 from cpnet_lab.arm.dh import (
     DHJoint, DHTable, FKResult, dh_transform, check_configuration, forward_kinematics, tip_poses, geometric_jacobian,
     manipulability, sample_workspace,
@@ -22,7 +24,8 @@ from cpnet_lab.arm.closed_form import BRANCH_NAMES, KR210IKResult, kr210_ik, kr2
 from cpnet_lab.arm.drawing import new_3d_axes, draw_arm, draw_dh_frames, draw_workspace, set_equal_aspect
 
 __all__ = [
-    'dh', 'arms', 'model', 'ik', 'closed_form', 'drawing',
+    'dh', 'arms', 'model', 'ik', 'closed_form', 'drawing', 'minimum_jerk',
+    'minimum_jerk_progress', 'minimum_jerk_spline',
     'DHJoint', 'DHTable', 'FKResult', 'dh_transform', 'check_configuration', 'forward_kinematics', 'tip_poses',
     'geometric_jacobian', 'manipulability', 'sample_workspace',
     'HUMAN_ARM', 'KR210', 'SUBJECT_STATURE', 'UPPER_ARM_LENGTH', 'FOREARM_LENGTH', 'HAND_LENGTH',

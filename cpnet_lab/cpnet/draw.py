@@ -9,7 +9,7 @@ import functools
 
 from cpnet_lab.errors import CPNetError
 
-__all__ = ["cpt_table", "draw", "condition_text", "preference_text", "optimal_sweep"]
+__all__ = ["cpt_table", "draw", "condition_text", "preference_text"]
 
 
 def condition_text(condition) -> str:
@@ -54,7 +54,7 @@ def _ordered_variables(net, order):
     raise CPNetError(f"order must be 'topological' or 'variables', got {order!r}")
 
 
-def optimal_sweep(net):
+def _drawn_optimum(net):
     """The outcome of the forward sweep, or None for a cyclic net.
 
     Parameters
@@ -97,7 +97,7 @@ def cpt_table(net, order="topological"):
     import pandas as pd
 
     d = net.to_dict()
-    optimum = optimal_sweep(net)
+    optimum = _drawn_optimum(net)
     lines = []
     for var in _ordered_variables(net, order):
         for row in d["cpt"][var]:
@@ -471,7 +471,7 @@ def draw(net, ax=None, show_cpt=True, max_rows=4, edge_labels=None):
         ax.text(x, y, var, ha="center", va="center", fontsize=9, zorder=4)
     if show_cpt:
         d = net.to_dict()
-        optimum = optimal_sweep(net)
+        optimum = _drawn_optimum(net)
         texts = {}
         for var in net.variables:
             texts[var] = ax.text(0, 0, "\n".join(_cpt_lines(var, d["cpt"][var], optimum, max_rows)),

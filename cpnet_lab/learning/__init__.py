@@ -17,7 +17,7 @@ Modules, in the order the learner uses them:
 * :mod:`~cpnet_lab.learning.registry` -- every learner by name (:data:`LEARNERS`);
 * :mod:`~cpnet_lab.learning.explain`, :mod:`~cpnet_lab.learning.plots` -- tables and figures
   that show the steps;
-* :mod:`~cpnet_lab.learning.errata` -- what the text leaves open, with the chosen readings.
+* :mod:`~cpnet_lab.learning.readings` -- what the text leaves open, with the chosen readings.
 
 Every learner is a :class:`Learner`: parameters in the constructor, ``fit(db)`` on a
 :class:`PreferenceDatabase` returning the fitted learner with ``cpnet_`` (a CPNet) and
@@ -60,7 +60,7 @@ from cpnet_lab.learning.preferences import (
     PASSING_POINTS, PreferenceDatabase, as_outcome, outcome_string,
 )
 from cpnet_lab.learning import exact, options
-from cpnet_lab.learning.exact import exact_threshold
+from cpnet_lab.learning.exact import exact_threshold, check_alpha
 from cpnet_lab.learning.options import (
     LearningOptions, OPTION_CHOICES, resolve_options, options_frame, value_pairs,
 )
@@ -93,7 +93,7 @@ __all__ = [
     'preferences', 'exact', 'options', 'structure', 'definitions', 'counts', 'alg3', 'learner',
     'explain', 'plots',
     'PASSING_POINTS', 'PreferenceDatabase', 'as_outcome', 'outcome_string',
-    'exact_threshold', 'LearningOptions', 'OPTION_CHOICES', 'resolve_options', 'options_frame',
+    'exact_threshold', 'check_alpha', 'LearningOptions', 'OPTION_CHOICES', 'resolve_options', 'options_frame',
     'Structure', 'structure_label', 'edge_set',
     'value_pairs', 'value_pair_subset', 'unconditional_evidence', 'conditional_subset',
     'conditional_evidence', 'g1', 'g2', 'g3', 'learn_structure_loop',

@@ -36,7 +36,7 @@ import numpy as np
 
 from cpnet_lab.errors import LearningError
 
-__all__ = ["exact_threshold", "simplest_fraction", "exceeds", "ratio", "to_floats", "RatioScale"]
+__all__ = ["exact_threshold", "check_alpha", "simplest_fraction", "exceeds", "ratio", "to_floats", "RatioScale"]
 
 
 def exact_threshold(name: str, value) -> Fraction:
@@ -92,6 +92,38 @@ def exact_threshold(name: str, value) -> Fraction:
     if not 0 <= exact <= 1:
         raise LearningError(f"{name} must be a number in [0, 1], got {value!r}")
     return exact
+
+
+def check_alpha(name: str, value) -> float:
+    """The one validator of a threshold alpha: :func:`exact_threshold`'s rules, the value as a float.
+
+    Parameters
+    ----------
+    name : str
+        How the message names the value (``"alpha1"``).
+    value : int, float, fractions.Fraction or decimal.Decimal
+        In [0, 1]; booleans, strings, NaN and infinities are refused.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    LearningError
+        Anything :func:`exact_threshold` refuses.
+
+    Examples
+    --------
+    >>> check_alpha("alpha1", Fraction(1, 4))
+    0.25
+    >>> check_alpha("alpha2", 1.5)
+    Traceback (most recent call last):
+    ...
+    cpnet_lab.errors.LearningError: alpha2 must be a number in [0, 1], got 1.5
+    """
+    exact_threshold(name, value)
+    return float(value)
 
 
 def _simplest_between(low: Fraction, high: Fraction) -> Fraction:

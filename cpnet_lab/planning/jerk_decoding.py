@@ -38,8 +38,8 @@ from functools import lru_cache
 
 import numpy as np
 import proxsuite
-from scipy.interpolate import make_interp_spline
 
+from cpnet_lab.arm.minimum_jerk import minimum_jerk_spline
 from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import PlanningError
 from cpnet_lab.planning.decoding import DEFAULT_MARGIN, check_outcome
@@ -119,8 +119,7 @@ def _jerk_gram() -> np.ndarray:
     Exact: the jerk is piecewise quadratic, integrated by 3-point Gauss–Legendre per segment.
     """
     knots = np.linspace(0.0, 1.0, N_POINTS)
-    zero = np.zeros(N_POINTS)
-    basis = make_interp_spline(knots, np.eye(N_POINTS), k=5, bc_type=([(1, zero), (2, zero)], [(1, zero), (2, zero)]))
+    basis = minimum_jerk_spline(knots, np.eye(N_POINTS))
     nodes, weights = np.polynomial.legendre.leggauss(3)
     h = knots[1] - knots[0]
     tau = (knots[:-1, None] + h * (nodes[None] + 1) / 2).ravel()
@@ -139,8 +138,8 @@ def jerk_objective(points) -> float:
     Examples
     --------
     >>> import numpy as np
-    >>> s = lambda tau: 10 * tau**3 - 15 * tau**4 + 6 * tau**5
-    >>> straight = s(np.linspace(0, 1, 11))[:, None] * np.array([0.3, 0.0, 0.4])
+    >>> from cpnet_lab.arm.minimum_jerk import minimum_jerk_progress
+    >>> straight = minimum_jerk_progress(np.linspace(0, 1, 11))[:, None] * np.array([0.3, 0.0, 0.4])
     >>> round(jerk_objective(straight), 6)
     360.0
     """

@@ -38,6 +38,7 @@ from scipy.signal import find_peaks
 from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import PlanningError
 from cpnet_lab.arm import HUMAN_ARM, DHTable, forward_kinematics, solve_ik
+from cpnet_lab.arm.minimum_jerk import minimum_jerk_progress, minimum_jerk_spline
 # Kinect axes (x camera-left, y up, z camera view) → shoulder frame (x forward, y left, z up) of a
 # subject facing the camera; defined once, with the camera frame, in cpnet_lab.recordings.readers.
 from cpnet_lab.recordings.readers import ARM_FROM_KINECT
@@ -180,10 +181,9 @@ def _interpolant(knot_times, points, timing):
     ``minimum_jerk``: degree 5, C⁴ at the knots, zero velocity and acceleration
     at both ends; ``cubic``: degree 3, C², zero velocity at both ends.
     """
-    zero = np.zeros(points.shape[1])
     if timing == "minimum_jerk":
-        ends = ([(1, zero), (2, zero)], [(1, zero), (2, zero)])
-        return make_interp_spline(knot_times, points, k=5, bc_type=ends)
+        return minimum_jerk_spline(knot_times, points)
+    zero = np.zeros(points.shape[1])
     return make_interp_spline(knot_times, points, k=3, bc_type=([(1, zero)], [(1, zero)]))
 
 
@@ -273,18 +273,11 @@ def minimum_jerk(start, target, duration: float = DEFAULT_DURATION, rate: float 
     t = _sample_times(float(duration), float(rate))
     delta = ends[1] - ends[0]
 
-    def law(time):
-        s = time / duration
-        return (np.stack([10 * s**3 - 15 * s**4 + 6 * s**5,
-                          (30 * s**2 - 60 * s**3 + 30 * s**4) / duration,
-                          (60 * s - 180 * s**2 + 120 * s**3) / duration**2,
-                          (60 - 360 * s + 360 * s**2) / duration**3]))
-
-    shape = law(t)
+    shape = [minimum_jerk_progress(t / duration, k) / duration**k for k in range(4)]
     position = ends[0] + shape[0][:, None] * delta
     knots = np.linspace(0.0, float(duration), 11)
     tau = np.arange(11) / 10.0            # exact phases (0.5 at P5), not knots / duration
-    points = ends[0] + (10 * tau**3 - 15 * tau**4 + 6 * tau**5)[:, None] * delta
+    points = ends[0] + minimum_jerk_progress(tau)[:, None] * delta
     return SmoothPath(t, position, shape[1][:, None] * delta, shape[2][:, None] * delta,
                       shape[3][:, None] * delta, knot_times=knots, points=points, timing="straight")
 

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cpnet_lab import arm
+from cpnet_lab.arm.minimum_jerk import minimum_jerk_spline
 from cpnet_lab.errors import InputError
 from cpnet_lab.recordings import encoding
 from cpnet_lab.recordings import preprocessing
@@ -60,52 +61,11 @@ def minimum_jerk_through(knot_times, knot_points, start_velocity=None, end_veloc
         ``f(t) -> positions`` of shape ``(len(t), d)``; before the first knot it
         returns the first point, after the last the last point.
     """
-    t = np.asarray(knot_times, dtype=float)
-    p = np.asarray(knot_points, dtype=float)
-    if t.ndim != 1 or p.ndim != 2 or p.shape[0] != t.shape[0] or t.shape[0] < 2:
-        raise InputError(f"need knot_times (m+1,) and knot_points (m+1, d), got {t.shape}, {p.shape}")
-    if np.any(np.diff(t) <= 0):
-        raise InputError(f"knot times must increase strictly, got {t.tolist()}")
-    m = t.shape[0] - 1
-    h = np.diff(t)
-
-    def row(u, derivative):
-        powers = np.arange(6) - derivative
-        return np.where(powers >= 0, _FALLING[derivative] * float(u) ** np.maximum(powers, 0), 0.0)
-
-    a = np.zeros((6 * m, 6 * m))
-    b = np.zeros((6 * m, p.shape[1]))
-    r = 0
-    ends = [np.zeros(p.shape[1]) if v is None else np.asarray(v, dtype=float).reshape(p.shape[1])
-            for v in (start_velocity, end_velocity)]
-    for d in range(3):  # start: position, velocity (zero = at rest), zero acceleration
-        a[r, 0:6] = row(0.0, d)
-        b[r] = p[0] if d == 0 else (ends[0] if d == 1 else 0.0)
-        r += 1
-    for d in range(3):  # end likewise
-        a[r, 6 * (m - 1):6 * m] = row(h[-1], d)
-        b[r] = p[-1] if d == 0 else (ends[1] if d == 1 else 0.0)
-        r += 1
-    for i in range(1, m):
-        left, right = slice(6 * (i - 1), 6 * i), slice(6 * i, 6 * (i + 1))
-        a[r, left] = row(h[i - 1], 0)
-        b[r] = p[i]
-        r += 1
-        a[r, right] = row(0.0, 0)
-        b[r] = p[i]
-        r += 1
-        for d in range(1, 5):
-            a[r, left] = row(h[i - 1], d)
-            a[r, right] = -row(0.0, d)
-            r += 1
-    coefficients = np.linalg.solve(a, b).reshape(m, 6, p.shape[1])
+    spline = minimum_jerk_spline(knot_times, knot_points, start_velocity, end_velocity)
+    first, last = float(np.asarray(knot_times, dtype=float)[0]), float(np.asarray(knot_times, dtype=float)[-1])
 
     def evaluate(times):
-        times = np.atleast_1d(np.asarray(times, dtype=float))
-        k = np.clip(np.searchsorted(t, times, side="right") - 1, 0, m - 1)
-        u = np.clip(times, t[0], t[-1]) - t[k]
-        powers = u[:, None] ** np.arange(6)[None, :]
-        return np.einsum("nj,njd->nd", powers, coefficients[k])
+        return spline(np.clip(np.atleast_1d(np.asarray(times, dtype=float)), first, last))
 
     return evaluate
 

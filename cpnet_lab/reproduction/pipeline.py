@@ -18,14 +18,12 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass
-from numbers import Real
 from pathlib import Path
-
-import numpy as np
 
 from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import DataFileError, InputError
 from cpnet_lab.learning import LearningOptions, PreferenceDatabase, build_cpnet, learn, table2
+from cpnet_lab.learning.exact import check_alpha
 from cpnet_lab.reproduction import reconstruction
 from cpnet_lab.reproduction.published import TABLE1_PAIRS
 from cpnet_lab.reproduction.sources import SOURCES, load_data
@@ -72,13 +70,6 @@ class Reproduction:
         return self.cpnet.diagnostics
 
 
-def _alpha(name: str, value) -> float:
-    if isinstance(value, bool) or not isinstance(value, Real) or not np.isfinite(value) \
-            or not 0.0 <= float(value) <= 1.0:
-        raise InputError(f"{name} must be a number in [0, 1], got {value!r}")
-    return float(value)
-
-
 def reproduce_paper(alpha1: float = reconstruction.ALPHA1, alpha2: float = reconstruction.ALPHA2,
                     source: str = "auto", directory: Path | None = None,
                     options: LearningOptions | None = None, kind: str = "judgments",
@@ -111,7 +102,7 @@ def reproduce_paper(alpha1: float = reconstruction.ALPHA1, alpha2: float = recon
     >>> result.cpnet
     <CPNet: 9 variables, 8 edges, acyclic, 8 missing rows>
     """
-    alpha1, alpha2 = _alpha("alpha1", alpha1), _alpha("alpha2", alpha2)
+    alpha1, alpha2 = check_alpha("alpha1", alpha1), check_alpha("alpha2", alpha2)
     if not isinstance(source, str) or source not in SOURCES:
         raise InputError(f"source must be one of {SOURCES}, got {source!r}")
     data = load_data(source, directory, kind=kind)

@@ -44,28 +44,12 @@ from typing import Sequence
 import numpy as np
 from scipy import special, stats
 
+from cpnet_lab.arm.minimum_jerk import minimum_jerk_progress
 from cpnet_lab.errors import InputError
 from cpnet_lab.rng import make_rng
 
 __all__ = ["minimum_jerk_progress", "minimum_jerk_points", "human_likeness", "Subject",
            "JudgmentSummary", "summarise"]
-
-
-def minimum_jerk_progress(tau):
-    """Minimum-jerk progress ``s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5`` (Flash & Hogan 1985).
-
-    Parameters
-    ----------
-    tau : array_like
-        Normalised time in [0, 1].
-
-    Returns
-    -------
-    numpy.ndarray
-        Fraction of the way to the target, in [0, 1].
-    """
-    tau = np.asarray(tau, dtype=float)
-    return tau ** 3 * (10 - 15 * tau + 6 * tau ** 2)
 
 
 def minimum_jerk_points(target, n_points: int = 11) -> np.ndarray:

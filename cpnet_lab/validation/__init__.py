@@ -3,7 +3,7 @@
 Planted CP-nets (:mod:`~cpnet_lab.validation.planted`) give a ground truth; comparisons
 sampled from them train the learners of :data:`cpnet_lab.learning.LEARNERS` (the
 paper's Alg. 2 + Alg. 3 and a consistency-based second learner), by name; the metrics of
-:mod:`~cpnet_lab.validation.metrics` score the result; :mod:`~cpnet_lab.validation.curves`
+:mod:`~cpnet_lab.validation.scores` score the result; :mod:`~cpnet_lab.validation.curves`
 runs learning curves and :mod:`~cpnet_lab.validation.stability` leave-one-out and
 bootstrap experiments on the paper's ten trajectories.  Nets and comparisons are stored
 as arrays by :mod:`cpnet_lab.learning.arrays`.  Notebook 08 tells the story.
@@ -11,11 +11,11 @@ as arrays by :mod:`cpnet_lab.learning.arrays`.  Notebook 08 tells the story.
 
 from __future__ import annotations
 
-from cpnet_lab.validation import curves, metrics, planted, stability, plots
+from cpnet_lab.validation import curves, scores, planted, stability, plots
 from cpnet_lab.validation.planted import (
     DESIGNS, flip_comparisons, planted_cpnet, sample_comparisons, sample_ranking, sample_swaps,
 )
-from cpnet_lab.validation.metrics import (
+from cpnet_lab.validation.scores import (
     cpt_agreement, edge_precision_recall, evaluate, optimum_hamming, pairwise_accuracy,
     structural_hamming_distance,
 )
@@ -26,7 +26,7 @@ from cpnet_lab.validation.stability import (
 from cpnet_lab.validation.plots import plot_edge_stability, plot_learning_curves, plot_robustness
 
 __all__ = [
-    "planted", "metrics", "curves", "stability", "plots",
+    "planted", "scores", "curves", "stability", "plots",
     "DESIGNS", "planted_cpnet", "sample_ranking", "sample_swaps", "sample_comparisons", "flip_comparisons",
     "structural_hamming_distance", "edge_precision_recall", "cpt_agreement", "pairwise_accuracy",
     "optimum_hamming", "evaluate",

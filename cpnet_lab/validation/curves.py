@@ -15,7 +15,7 @@ from cpnet_lab.errors import InputError, LearningError
 from cpnet_lab.rng import spawn
 from cpnet_lab.learning.arrays import _integer, to_preference_database
 from cpnet_lab.learning.registry import LEARNERS, fit_learner
-from cpnet_lab.validation.metrics import evaluate, pairwise_accuracy
+from cpnet_lab.validation.scores import evaluate, pairwise_accuracy
 from cpnet_lab.validation.planted import DESIGNS, _noise_fraction, flip_comparisons, planted_cpnet, \
     sample_comparisons
 

@@ -18,7 +18,7 @@ from cpnet_lab.reproduction.sources import DataSet, load_data
 from cpnet_lab.rng import make_rng
 from cpnet_lab.learning.arrays import Comparisons, _as_table, _binary_matrix, _integer, to_preference_database
 from cpnet_lab.learning.registry import LEARNERS, fit_learner
-from cpnet_lab.validation.metrics import pairwise_accuracy
+from cpnet_lab.validation.scores import pairwise_accuracy
 
 __all__ = ["paper_data", "leave_one_out", "bootstrap_edge_frequencies"]
 
