@@ -23,13 +23,7 @@ from cpnet_lab.arm.ik import IKResult, solve_ik, solve_ik_numpy
 from cpnet_lab.arm.closed_form import BRANCH_NAMES, KR210IKResult, kr210_ik, kr210_ik_branches, solve_ik_kr210
 from cpnet_lab.arm.drawing import new_3d_axes, draw_arm, draw_dh_frames, draw_workspace, set_equal_aspect
 
-__all__ = [
-    'dh', 'arms', 'model', 'ik', 'closed_form', 'drawing', 'minimum_jerk',
-    'minimum_jerk_progress', 'minimum_jerk_spline',
-    'DHJoint', 'DHTable', 'FKResult', 'dh_transform', 'check_configuration', 'forward_kinematics', 'tip_poses',
-    'geometric_jacobian', 'manipulability', 'sample_workspace',
-    'HUMAN_ARM', 'KR210', 'SUBJECT_STATURE', 'UPPER_ARM_LENGTH', 'FOREARM_LENGTH', 'HAND_LENGTH',
-    'build_model', 'end_effector_frame_id', 'pinocchio_agreement',
-    'IKResult', 'solve_ik', 'solve_ik_numpy', 'KR210IKResult', 'kr210_ik', 'kr210_ik_branches', 'solve_ik_kr210', 'BRANCH_NAMES',
-    'new_3d_axes', 'draw_arm', 'draw_dh_frames', 'draw_workspace', 'set_equal_aspect',
-]
+__all__ = ['HUMAN_ARM', 'KR210', 'DHTable', 'forward_kinematics', 'dh_transform',
+    'geometric_jacobian', 'manipulability', 'sample_workspace', 'build_model', 'solve_ik',
+    'solve_ik_kr210', 'kr210_ik', 'BRANCH_NAMES', 'minimum_jerk_progress', 'minimum_jerk_spline',
+    'new_3d_axes', 'draw_arm', 'draw_dh_frames', 'draw_workspace', 'set_equal_aspect']

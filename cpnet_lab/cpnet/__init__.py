@@ -27,9 +27,5 @@ from cpnet_lab.cpnet.io import (
 from cpnet_lab.cpnet import draw
 from cpnet_lab.cpnet.draw import cpt_table, condition_text, preference_text
 
-__all__ = ['network', 'io', 'draw', 'tables', 'ordering', 'dominance', 'display', 'random_nets',
-           'CPNet', 'random_cpnet', 'DominanceUndecided',
-           'MAX_RANKED_OUTCOMES', 'MAX_EXHAUSTIVE_OUTCOMES', 'MAX_CPT_ROWS',
-           'DEFAULT_MAX_VISITED', 'DEFAULT_MAX_SECONDS',
-           'read_json_dict', 'write_json_dict', 'read_xml_dict', 'write_xml_dict', 'net_from_file',
-           'cpt_table', 'condition_text', 'preference_text']
+__all__ = ['CPNet', 'random_cpnet', 'DominanceUndecided', 'cpt_table', 'net_from_file',
+    'read_json_dict', 'write_json_dict', 'read_xml_dict', 'write_xml_dict']

@@ -89,22 +89,10 @@ from cpnet_lab.learning.explain import (
 )
 from cpnet_lab.learning.plots import plot_g3_heatmap, plot_cpnet
 
-__all__ = [
-    'preferences', 'exact', 'options', 'structure', 'definitions', 'counts', 'alg3', 'learner',
-    'explain', 'plots',
-    'PASSING_POINTS', 'PreferenceDatabase', 'as_outcome', 'outcome_string',
-    'exact_threshold', 'check_alpha', 'LearningOptions', 'OPTION_CHOICES', 'resolve_options', 'options_frame',
-    'Structure', 'structure_label', 'edge_set',
-    'value_pairs', 'value_pair_subset', 'unconditional_evidence', 'conditional_subset',
-    'conditional_evidence', 'g1', 'g2', 'g3', 'learn_structure_loop',
-    'EvidenceCounts', 'learn_structure', 'alpha_phase_map', 'alpha_phase_map_loop',
-    'CPTRow', 'CPTResult', 'SUM_KEYS', 'learn_cpt', 'row_preference', 'topological_order',
-    'optimal_sweep',
-    'Learned', 'learn', 'build_cpnet', 'learn_cpnet', 'table2',
-    'Learner', 'Alg2Learner', 'ALG2_DEFAULTS', 'ConsistencyLearner', 'learn_consistent_cpnet',
-    'LEARNERS', 'make_learner', 'fit_learner', 'arrays', 'consistency', 'registry',
-    'Comparisons', 'TableNet', 'comparisons_from_database', 'to_preference_database',
-    'comparisons_frame', 'definitions_table', 'alg3_contributions', 'alg3_steps', 'flagged_rows',
-    'sweep_steps', 'rule_comparison', 'majority_rule_cases', 'SUM_COLUMNS',
-    'plot_g3_heatmap', 'plot_cpnet',
-]
+__all__ = ['PreferenceDatabase', 'LearningOptions', 'options_frame', 'check_alpha', 'learn_cpnet',
+    'learn', 'table2', 'EvidenceCounts', 'learn_structure', 'alpha_phase_map', 'Learner',
+    'Alg2Learner', 'ALG2_DEFAULTS', 'ConsistencyLearner', 'learn_consistent_cpnet', 'LEARNERS',
+    'make_learner', 'fit_learner', 'Comparisons', 'TableNet', 'comparisons_frame',
+    'definitions_table', 'alg3_contributions', 'alg3_steps', 'flagged_rows', 'sweep_steps',
+    'rule_comparison', 'majority_rule_cases', 'SUM_KEYS', 'SUM_COLUMNS', 'plot_g3_heatmap',
+    'plot_cpnet']

@@ -42,19 +42,9 @@ from cpnet_lab.planning.plots import (
 from cpnet_lab.planning.viewer import meshcat_replay_html
 from cpnet_lab.reproduction import RECORDED_SOURCES, SIMULATED_SEED, RecordedSet, recorded_trajectories
 
-__all__ = [
-    "metrics", "decoding", "jerk_decoding", "baselines", "study", "robot_replay", "plots", "viewer",
-    "TIMINGS", "DEFAULT_DURATION", "DEFAULT_RATE", "MAX_SAMPLES", "HUMAN_ARM_REST", "PEAK_PROMINENCE",
-    "MINIMUM_JERK_PEAK_TO_MEAN", "MINIMUM_JERK_DIMENSIONLESS_JERK", "ARM_FROM_KINECT", "SmoothPath",
-    "smooth_path", "minimum_jerk", "rest_posture", "speed_peaks", "to_arm_frame", "path_metrics",
-    "metrics_table", "METRIC_CRITERIA", "metric_ranks", "rank_sentence",
-    "RULES", "DecodedPath", "check_outcome", "check_trajectory_set", "rank_weights", "hamming",
-    "decode_outcome", "find_outcome",
-    "DEFAULT_MARGIN", "SOLVERS", "JerkDecoding", "decode_minimum_jerk", "decode_all_codes", "jerk_objective",
-    "knn_baseline", "best_ranked_baseline", "knn_neighbours",
-    "PlanStudy", "plan_study",
-    "DEFAULT_SCALE", "START_WINDOW", "KR210_HOME", "RobotPath", "map_to_robot", "Replay", "replay", "joint_trajectory_frame",
-    "save_joint_trajectory", "optimal_trajectory_frame", "save_optimal_trajectory", "JERK_RATIO_LIMIT",
-    "plot_fig7", "plot_joint_trajectories", "plot_metrics", "plot_tracking_error", "replay_animation",
-    "animation_html", "meshcat_replay_html", "RECORDED_SOURCES", "SIMULATED_SEED", "RecordedSet", "recorded_trajectories",
-]
+__all__ = ['smooth_path', 'minimum_jerk', 'path_metrics', 'metrics_table', 'metric_ranks',
+    'rank_sentence', 'rest_posture', 'speed_peaks', 'decode_outcome', 'decode_minimum_jerk',
+    'decode_all_codes', 'knn_baseline', 'best_ranked_baseline', 'plan_study', 'KR210_HOME',
+    'map_to_robot', 'replay', 'joint_trajectory_frame', 'save_joint_trajectory',
+    'save_optimal_trajectory', 'plot_fig7', 'plot_joint_trajectories', 'plot_metrics',
+    'plot_tracking_error', 'replay_animation', 'animation_html', 'meshcat_replay_html']

@@ -44,4 +44,9 @@ from cpnet_lab.recordings.simulate import (
     minimum_jerk_through, plan_reach, arm_reachable, simulate_reach, write_recordings, sha256,
 )
 
-__all__ = ['tidy', 'azure', 'csv_readers', 'readers', 'segmentation', 'filtering', 'resampling', 'preprocessing', 'encoding', 'plots', 'simulate', 'raw', 'raw_recording', 'raw_notice', 'AZURE_JOINT_NAMES', 'KINECT_V2_JOINT_TYPES', 'AZURE_TO_KINECT', 'ARM_FROM_KINECT', 'COLUMNS', 'FORMATS', 'read_azure_json', 'read_azure_document', 'read_kinect_v2_csv', 'read_xyz_csv', 'read_recording', 'drop_untracked', 'wrist_speed', 'ReachSegment', 'segment_reach', 'check_gaps', 'rest_pose', 'relative_to_rest', 'arm_frames', 'FILTERS', 'mean_filter', 'median_filter', 'apply_filter', 'N_POINTS', 'RESAMPLING', 'resample', 'resample_times', 'ProcessedReach', 'process_frame', 'process_recording', 'load_trajectory', 'trajectories_by_choice', 'plot_wrist_motion', 'plot_filters', 'plot_trajectories', 'N_BITS', 'ORIGIN_TOLERANCE', 'PAPER_PATTERNS', 'PAPER_RANKING', 'PAPER_TABLE1', 'check_trajectory', 'reference_line', 'point_profile', 'encode', 'encoding_margins', 'pattern_to_string', 'string_to_pattern', 'all_patterns', 'track_data_table', 'paper_table1', 'table1_codes', 'choice_table', 'plot_point_profile', 'FPS', 'KinectPlacement', 'KinectNoise', 'DEFAULT_TARGET', 'ReachPlan', 'SimulatedRecording', 'minimum_jerk_through', 'plan_reach', 'arm_reachable', 'simulate_reach', 'write_recordings', 'sha256']
+__all__ = ['FORMATS', 'read_recording', 'read_azure_json', 'segment_reach', 'FILTERS',
+    'apply_filter', 'N_POINTS', 'resample', 'ProcessedReach', 'process_recording',
+    'load_trajectory', 'trajectories_by_choice', 'encode', 'point_profile', 'pattern_to_string',
+    'string_to_pattern', 'PAPER_PATTERNS', 'track_data_table', 'table1_codes', 'choice_table',
+    'raw_recording', 'raw_notice', 'simulate_reach', 'write_recordings', 'plot_wrist_motion',
+    'plot_filters', 'plot_trajectories', 'plot_point_profile']

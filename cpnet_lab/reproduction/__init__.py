@@ -7,7 +7,7 @@ from cpnet_lab.reproduction.dataset import (
     TABLE1_OUTCOMES, TABLE1_PAIRS, FIG4, FIG6_PARENTS, TABLE2_ROWS, PAPER_OPTIMUM, OUTCOMES, NAMES,
     SCORES, JUDGMENTS, ALPHA1, ALPHA2, SEARCH_SEED, SUBJECT, database, orders_hold, reproduction_window,
     reproduction_distance, Window, Check, check_reproduction, SearchResult, search_dataset, Subject,
-    human_likeness, summarise,
+    human_likeness, summarise, subject_targets,
 )
 from cpnet_lab.reproduction import sources
 from cpnet_lab.reproduction.sources import (
@@ -31,13 +31,8 @@ from cpnet_lab.reproduction.explorer import (
 
 
 
-__all__ = ['published', 'feasibility', 'subject', 'reconstruction', 'search', 'targets', 'dataset', 'sources',
-           'SOURCES', 'RECORDED_SOURCES', 'SIMULATED_SEED', 'RecordedSet', 'recorded_trajectories',
-           'DataSet', 'load_data', 'pipeline', 'compare', 'plots', 'explorer', 'TABLE1_OUTCOMES', 'TABLE1_PAIRS',
-           'FIG4', 'FIG6_PARENTS', 'TABLE2_ROWS', 'PAPER_OPTIMUM', 'OUTCOMES', 'NAMES', 'SCORES',
-           'JUDGMENTS', 'ALPHA1', 'ALPHA2', 'SEARCH_SEED', 'SUBJECT', 'database', 'orders_hold',
-           'reproduction_window', 'reproduction_distance', 'Window', 'Check', 'check_reproduction',
-           'SearchResult', 'search_dataset', 'Subject', 'human_likeness', 'summarise', 'Reproduction',
-           'reproduce_paper', 'PHASE_CLASSES', 'structure_class', 'PhaseMap',
-           'phase_map', 'plot_alpha_phase_map', 'options_table', 'table2_comparison', 'plot_table2', 'options_summary',
-           'Rendering', 'render', 'AlphaExplorer', 'alpha_explorer']
+__all__ = ['reproduce_paper', 'Reproduction', 'SOURCES', 'load_data', 'DataSet',
+    'recorded_trajectories', 'RecordedSet', 'database', 'ALPHA1', 'ALPHA2', 'PAPER_OPTIMUM',
+    'FIG6_PARENTS', 'TABLE2_ROWS', 'check_reproduction', 'reproduction_window', 'human_likeness',
+    'subject_targets', 'phase_map', 'options_table', 'options_summary', 'table2_comparison',
+    'plot_alpha_phase_map', 'plot_table2', 'alpha_explorer']

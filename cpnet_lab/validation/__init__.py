@@ -25,12 +25,7 @@ from cpnet_lab.validation.stability import (
 )
 from cpnet_lab.validation.plots import plot_edge_stability, plot_learning_curves, plot_robustness
 
-__all__ = [
-    "planted", "scores", "curves", "stability", "plots",
-    "DESIGNS", "planted_cpnet", "sample_ranking", "sample_swaps", "sample_comparisons", "flip_comparisons",
-    "structural_hamming_distance", "edge_precision_recall", "cpt_agreement", "pairwise_accuracy",
-    "optimum_hamming", "evaluate",
-    "curve_verdict", "learning_curve", "plot_learning_curves",
-    "paper_data", "leave_one_out", "bootstrap_edge_frequencies",
-    "plot_learning_curves", "plot_edge_stability", "plot_robustness",
-]
+__all__ = ['planted_cpnet', 'sample_ranking', 'sample_swaps', 'sample_comparisons',
+    'flip_comparisons', 'evaluate', 'structural_hamming_distance', 'pairwise_accuracy',
+    'learning_curve', 'curve_verdict', 'paper_data', 'leave_one_out', 'bootstrap_edge_frequencies',
+    'plot_learning_curves', 'plot_edge_stability', 'plot_robustness']
