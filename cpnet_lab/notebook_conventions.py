@@ -1,6 +1,6 @@
 """Checks that a notebook of the series follows its conventions.
 
-Used by ``tests/test_notebook_conventions.py``; importable so a contributor can
+Used by ``tests/support/test_notebook_conventions.py``; importable so a contributor can
 check a new notebook before committing::
 
     python -m cpnet_lab.notebook_conventions notebooks/04_*.ipynb

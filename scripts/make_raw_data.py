@@ -92,7 +92,7 @@ containing Table 1's, with Table 1's comparisons and Fig. 4's T1 ≻ T3 ≻ T2, 
 Alg. 2 and Alg. 3, read literally, give exactly Fig. 6, Table 2 and the optimum.
 
 `MANIFEST.sha256` lists the SHA-256 of every file (`sha256sum -c MANIFEST.sha256` checks them;
-so does `tests/test_raw_data.py`).
+so does `tests/recordings/test_raw_data.py`).
 """
 
 

@@ -158,3 +158,12 @@ def test_the_collectors_name_no_stage(module):
     text = (PACKAGE / module).read_text(encoding="utf-8")
     assert not re.search(r"import_module\(f?[\"']cpnet_lab\.", text)
     assert "stage_packages()" in text
+
+
+def test_tests_are_laid_out_like_the_package_with_unique_basenames():
+    """tests/<stage>/ for each stage plus tests/support/; pytest's default import mode needs unique basenames."""
+    tests = Path(__file__).parent
+    folders = {p.name for p in tests.iterdir() if p.is_dir() and any(p.glob("test_*.py"))}
+    assert folders == {*cpnet_lab.STAGES, "support", "browser"}
+    names = [p.name for p in tests.rglob("test_*.py")]
+    assert len(names) == len(set(names)), sorted(n for n in names if names.count(n) > 1)

@@ -7,7 +7,7 @@ prints), :mod:`~cpnet_lab.reproduction.reconstruction` (the ten reaches and
 paper, and where), :mod:`~cpnet_lab.reproduction.search` (how the data set
 was found) and :mod:`~cpnet_lab.reproduction.targets` (the subject's targets on
 the recordings).  Its :data:`ERRATA` record what the reconstruction is and what it
-achieves; every number in them is checked by ``tests/test_dataset.py``.
+achieves; every number in them is checked by ``tests/reproduction/test_dataset.py``.
 
 Examples
 --------

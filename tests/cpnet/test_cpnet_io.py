@@ -8,7 +8,7 @@ import pytest
 from cpnet_lab.cpnet import CPNet, random_cpnet
 from cpnet_lab.errors import CPNetError, DataFileError
 
-DATA = Path(__file__).resolve().parent / "data" / "cpnet"
+DATA = Path(__file__).resolve().parents[1] / "data" / "cpnet"
 
 
 def test_json_fixture_reads_and_round_trips(tmp_path):

@@ -15,7 +15,7 @@ from cpnet_lab.cpnet import CPNet, random_cpnet
 from cpnet_lab.rng import make_rng
 from cpnet_lab.errors import CPNetError, CyclicCPNetError
 
-DATA = Path(__file__).resolve().parent / "data" / "cpnet"
+DATA = Path(__file__).resolve().parents[1] / "data" / "cpnet"
 
 DINNER = {"domains": {"S": ["f", "v"], "W": ["w", "r"]},
           "parents": {"S": [], "W": ["S"]},

@@ -12,7 +12,7 @@ import pytest
 from cpnet_lab.cpnet import CPNet, random_cpnet
 from cpnet_lab.errors import CPNetError, CpnetLabError, DataFileError, DominanceUndecided
 
-DATA = Path(__file__).resolve().parent / "data" / "cpnet"
+DATA = Path(__file__).resolve().parents[1] / "data" / "cpnet"
 DINNER = {k: v for k, v in json.loads((DATA / "dinner.json").read_text()).items() if k != "name"}
 
 

@@ -13,7 +13,7 @@ from cpnet_lab.recordings import preprocessing
 from cpnet_lab.recordings import readers as recording
 from cpnet_lab.errors import RecordingError
 
-DATA = Path(__file__).parent / "data" / "recordings"
+DATA = Path(__file__).resolve().parents[1] / "data" / "recordings"
 REST = np.array([-0.2, -0.1, 2.5])      # fixture wrist at rest, paper's Kinect frame (m)
 MOVE = np.array([0.0, 0.3, -0.3])       # fixture reach, up and towards the camera (m)
 

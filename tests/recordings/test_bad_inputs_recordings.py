@@ -14,7 +14,7 @@ import pytest
 from cpnet_lab import recordings
 from cpnet_lab.errors import CpnetLabError, EncodingError, InputError, RecordingError
 
-DATA = Path(__file__).parent / "data" / "recordings"
+DATA = Path(__file__).resolve().parents[1] / "data" / "recordings"
 
 
 def _file(folder: Path, name: str, text: str) -> Path:
