@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cpnet_lab import arm
+from cpnet_lab.arm.minimum_jerk import minimum_jerk_spline
 from cpnet_lab.errors import InputError
 from cpnet_lab.recordings import encoding
 from cpnet_lab.recordings import preprocessing
@@ -30,25 +31,6 @@ from cpnet_lab.recordings.synthetic_sensor import DEFAULT_TARGET, FPS, KinectPla
 __all__ = ["ReachPlan", "EDGE_PROFILES", "SUBMOVEMENTS", "ROBUST_PLAN_MARGIN", "minimum_jerk_through", "plan_reach", "arm_reachable"]
 
 # --- minimum jerk ----------------------------------------------------------------------------------
-
-
-#: j! / (j - d)! for derivative d (rows) of the power u^j (columns), j = 0..5.
-_FALLING = np.array([[float(np.prod(np.arange(j - d + 1, j + 1))) if j >= d else 0.0 for j in range(6)]
-                     for d in range(5)])
-
-
-#: Exponents of the five derivatives (rows) of u^0 .. u^5 (columns); negative where the term vanishes.
-_EXPONENTS = np.arange(6)[None, :] - np.arange(5)[:, None]
-
-
-def _power_rows(u: np.ndarray) -> np.ndarray:
-    """Derivatives 0..4 of the powers ``u**0 .. u**5``: shape (5, len(u), 6)."""
-    powers = u[None, :, None] ** np.maximum(_EXPONENTS, 0)[:, None, :]
-    return np.where(_EXPONENTS[:, None, :] >= 0, _FALLING[:, None, :] * powers, 0.0)
-
-
-#: :func:`_power_rows` at u = 0, shape (5, 6): the rows of every piece's start.
-_AT_ZERO = _power_rows(np.zeros(1))[:, 0]
 
 
 def minimum_jerk_through(knot_times, knot_points, start_velocity=None, end_velocity=None):
@@ -76,45 +58,11 @@ def minimum_jerk_through(knot_times, knot_points, start_velocity=None, end_veloc
         ``f(t) -> positions`` of shape ``(len(t), d)``; before the first knot it
         returns the first point, after the last the last point.
     """
-    t = np.asarray(knot_times, dtype=float)
-    p = np.asarray(knot_points, dtype=float)
-    if t.ndim != 1 or p.ndim != 2 or p.shape[0] != t.shape[0] or t.shape[0] < 2:
-        raise InputError(f"need knot_times (m+1,) and knot_points (m+1, d), got {t.shape}, {p.shape}")
-    if np.any(np.diff(t) <= 0):
-        raise InputError(f"knot times must increase strictly, got {t.tolist()}")
-    m = t.shape[0] - 1
-    h = np.diff(t)
-
-    # the rows of the system: derivative d (0..4) of the six powers at u = 0 and at the end u = h_k
-    # of every piece, computed once for all pieces
-    at_zero = _AT_ZERO                                 # (5, 6)
-    at_end = _power_rows(h)                            # (5, m, 6)
-    a = np.zeros((6 * m, 6 * m))
-    b = np.zeros((6 * m, p.shape[1]))
-    ends = [np.zeros(p.shape[1]) if v is None else np.asarray(v, dtype=float).reshape(p.shape[1])
-            for v in (start_velocity, end_velocity)]
-    for d in range(3):  # start: position, velocity (zero = at rest), zero acceleration
-        a[d, 0:6] = at_zero[d]
-        b[d] = p[0] if d == 0 else (ends[0] if d == 1 else 0.0)
-    for d in range(3):  # end likewise
-        a[3 + d, 6 * (m - 1):6 * m] = at_end[d, m - 1]
-        b[3 + d] = p[-1] if d == 0 else (ends[1] if d == 1 else 0.0)
-    for i in range(1, m):  # interior knot i: both pieces pass p[i], derivatives 1-4 continuous
-        r = 6 + 6 * (i - 1)
-        left, right = slice(6 * (i - 1), 6 * i), slice(6 * i, 6 * (i + 1))
-        a[r, left] = at_end[0, i - 1]
-        a[r + 1, right] = at_zero[0]
-        b[r] = b[r + 1] = p[i]
-        a[r + 2:r + 6, left] = at_end[1:, i - 1]
-        a[r + 2:r + 6, right] = -at_zero[1:]
-    coefficients = np.linalg.solve(a, b).reshape(m, 6, p.shape[1])
+    spline = minimum_jerk_spline(knot_times, knot_points, start_velocity, end_velocity)
+    first, last = float(np.asarray(knot_times, dtype=float)[0]), float(np.asarray(knot_times, dtype=float)[-1])
 
     def evaluate(times):
-        times = np.atleast_1d(np.asarray(times, dtype=float))
-        k = np.clip(np.searchsorted(t, times, side="right") - 1, 0, m - 1)
-        u = np.clip(times, t[0], t[-1]) - t[k]
-        powers = u[:, None] ** np.arange(6)[None, :]
-        return np.einsum("nj,njd->nd", powers, coefficients[k])
+        return spline(np.clip(np.atleast_1d(np.asarray(times, dtype=float)), first, last))
 
     return evaluate
 

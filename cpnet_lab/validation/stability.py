@@ -1,9 +1,9 @@
 """Stability on the paper's ten trajectories: leave-one-out accuracy and bootstrap edges.
 
-:func:`paper_data` loads the reconstructed scored trajectories of Sec. 4;
+:func:`paper_data` is the reconstructed judged trajectories of Sec. 4 as arrays;
 :func:`leave_one_out` scores each learner on the pairs of a held-out trajectory;
 :func:`bootstrap_edge_frequencies` counts how often each edge is learned over bootstrap
-resamples, and :func:`plot_edge_stability` draws those frequencies (notebook 08's
+resamples, and :func:`cpnet_lab.validation.plots.plot_edge_stability` draws those frequencies (notebook 08's
 ``fig_edge_stability``).
 """
 
@@ -12,14 +12,15 @@ from __future__ import annotations
 import numpy as np
 
 from cpnet_lab.errors import InputError, LearningError
-from cpnet_lab.learning import as_outcome, outcome_string
+from cpnet_lab.learning import as_outcome
 from cpnet_lab.reproduction import dataset
+from cpnet_lab.reproduction.sources import DataSet, load_data
 from cpnet_lab.rng import make_rng
-from cpnet_lab.validation.learners import LEARNERS, learn
-from cpnet_lab.validation.metrics import pairwise_accuracy
-from cpnet_lab.validation.tables import Comparisons, _as_table, _binary_matrix, _integer
+from cpnet_lab.learning.arrays import Comparisons, _as_table, _binary_matrix, _integer, to_preference_database
+from cpnet_lab.learning.registry import LEARNERS, fit_learner
+from cpnet_lab.validation.scores import pairwise_accuracy
 
-__all__ = ["paper_data", "leave_one_out", "bootstrap_edge_frequencies", "plot_edge_stability"]
+__all__ = ["paper_data", "leave_one_out", "bootstrap_edge_frequencies"]
 
 
 def _ranked_comparisons(outcomes: np.ndarray, beats: np.ndarray, attributes, keep) -> Comparisons | None:
@@ -70,31 +71,46 @@ def _judged(outcomes, judgments, attributes):
     return _binary_matrix(outcomes, len(attributes), "outcomes"), beats, attributes
 
 
-def paper_data() -> dict:
-    """The reconstructed ten trajectories of Sec. 4 and Alg. 2's recommended thresholds.
+def paper_data(data=None) -> dict:
+    """The ten judged trajectories of Sec. 4 as arrays, and Alg. 2's recommended thresholds.
+
+    A view over :func:`cpnet_lab.reproduction.sources.load_data`, the one way to
+    the shipped reaches.
+
+    Parameters
+    ----------
+    data : cpnet_lab.reproduction.sources.DataSet, optional
+        Default ``load_data("dataset")``, the reconstructed data set.
 
     Returns
     -------
     dict
-        ``outcomes`` (int8 array, shape (10, 9)), ``judgments`` (int array,
-        shape (45, 2): the subject's (better, worse) indices into ``outcomes``),
-        ``scores`` (shape (10,), wins), ``names``, ``attributes`` (``P1..P9``) and
+        ``outcomes`` (int8 array, shape (k, n)), ``judgments`` (int array,
+        shape (m, 2): the (better, worse) indices into ``outcomes``),
+        ``scores`` (shape (k,)), ``names``, ``attributes`` (``P1..Pn``) and
         ``alg2_options`` (``alpha1``, ``alpha2`` of :mod:`cpnet_lab.reproduction.dataset`).
 
     Raises
     ------
     InputError
-        If :mod:`cpnet_lab.reproduction.dataset` does not define the data set yet.
+        ``data`` is not a DataSet.
+
+    Examples
+    --------
+    >>> paper = paper_data()
+    >>> paper["outcomes"].shape, paper["judgments"].shape, paper["names"][0]
+    ((10, 9), (45, 2), 'T4')
     """
-    if not dataset.OUTCOMES or not dataset.SCORES or dataset.ALPHA1 is None or dataset.ALPHA2 is None:
-        raise InputError("cpnet_lab.reproduction.dataset defines no reconstructed data set yet "
-                         "(OUTCOMES, SCORES, ALPHA1, ALPHA2 are empty)")
-    attributes = tuple(f"P{i}" for i in range(1, 10))
-    outcomes = np.array([as_outcome(o, len(attributes)) for o in dataset.OUTCOMES], dtype=np.int8)
-    index = {outcome_string(o): i for i, o in enumerate(outcomes)}
-    judgments = np.array([(index[b], index[w]) for b, w in dataset.database().pairs()], dtype=int)
-    return {"outcomes": outcomes, "judgments": judgments, "scores": np.asarray(dataset.SCORES, dtype=float),
-            "names": list(dataset.NAMES), "attributes": attributes,
+    data = load_data("dataset") if data is None else data
+    if not isinstance(data, DataSet):
+        raise InputError(f"paper_data needs a DataSet from load_data, got {type(data).__name__}")
+    attributes = tuple(data.database.attributes)
+    names = list(data.names)
+    outcomes = np.array([as_outcome(data.outcomes[n], len(attributes)) for n in names], dtype=np.int8)
+    index = {n: i for i, n in enumerate(names)}
+    judgments = np.array([(index[b], index[w]) for b, w in data.judgments], dtype=int).reshape(-1, 2)
+    return {"outcomes": outcomes, "judgments": judgments, "scores": np.asarray(data.scores, dtype=float),
+            "names": names, "attributes": attributes,
             "alg2_options": {"alpha1": float(dataset.ALPHA1), "alpha2": float(dataset.ALPHA2)}}
 
 
@@ -152,7 +168,7 @@ def leave_one_out(outcomes, judgments, attributes, learners=("alg2", "consistenc
             continue
         test = Comparisons(np.array(better), np.array(worse), attributes)
         for name in learners:
-            learned = learn(name, train, **learner_options.get(name, {}))
+            learned = fit_learner(name, to_preference_database(train), **learner_options.get(name, {})).cpnet_
             rows.append({"learner": name, "left_out": names[left], "n_train": len(train),
                          "n_test": len(test), "accuracy": pairwise_accuracy(learned, test)})
     return pd.DataFrame(rows, columns=["learner", "left_out", "n_train", "n_test", "accuracy"])
@@ -213,7 +229,8 @@ def bootstrap_edge_frequencies(outcomes, judgments, attributes, learner: str = "
         train = _ranked_comparisons(outcomes, beats, attributes, keep)
         if train is None:
             continue
-        learned = _as_table(learn(learner, train, **dict(learner_options or {})), variables=attributes)
+        fitted = fit_learner(learner, to_preference_database(train), **dict(learner_options or {}))
+        learned = _as_table(fitted.cpnet_, variables=attributes)
         for parent, child in learned.edges():
             counts[parent, child] += 1
         used += 1
@@ -223,37 +240,4 @@ def bootstrap_edge_frequencies(outcomes, judgments, attributes, learner: str = "
     frame.attrs["n_used"] = used
     return frame
 
-
-def plot_edge_stability(frequencies: dict):
-    """Heat maps of bootstrap edge frequencies, one panel per learner.
-
-    Parameters
-    ----------
-    frequencies : dict of str -> pandas.DataFrame
-        Outputs of :func:`bootstrap_edge_frequencies` by learner name.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-    """
-    import matplotlib.pyplot as plt
-
-    if not frequencies:
-        raise InputError("plot_edge_stability needs at least one frequency table")
-    fig, axes = plt.subplots(1, len(frequencies), figsize=(4.4 * len(frequencies) + 0.8, 4.0),
-                             squeeze=False, constrained_layout=True)
-    image = None
-    for ax, (name, table) in zip(axes[0], frequencies.items()):
-        image = ax.imshow(table.to_numpy(), vmin=0.0, vmax=1.0, cmap="viridis")
-        ax.set_xticks(range(table.shape[1]), list(table.columns), fontsize=8)
-        ax.set_yticks(range(table.shape[0]), list(table.index), fontsize=8)
-        ax.set_xlabel("child")
-        ax.set_ylabel("parent")
-        ax.set_title(f"{name} ({table.attrs.get('n_used', '?')} resamples)", fontsize=9)
-        for (i, j), value in np.ndenumerate(table.to_numpy()):
-            if value >= 0.05:
-                ax.text(j, i, f"{value:.2f}", ha="center", va="center", fontsize=6,
-                        color="black" if value > 0.6 else "white")
-    fig.colorbar(image, ax=axes[0].tolist(), shrink=0.8, label="edge frequency")
-    return fig
 
