@@ -21,7 +21,7 @@ from cpnet_lab.errors import CpnetLabError, DataFileError, InputError
 from cpnet_lab.study import judging
 from cpnet_lab.study.judging import COLUMNS, JudgmentsFile, design_pairs, judgments_asked, make_schedule
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _study(tmp_path, names=None) -> Path:
