@@ -16,7 +16,7 @@ from cpnet_lab.cpnet.draw import draw
 from cpnet_lab.errors import CPNetError, CpnetLabError, InputError, LearningError, NotebookError
 from cpnet_lab.learning import EvidenceCounts
 from cpnet_lab.notebook_conventions import parameter_defaults
-from cpnet_lab.reproduction import dataset, explorer
+from cpnet_lab.reproduction import dataset, plots, widgets
 
 
 def _fig():
@@ -118,19 +118,27 @@ def case_root_missing(tmp_path, monkeypatch):
 
 
 def case_render_alpha_string(tmp_path, monkeypatch):
-    explorer.render(EvidenceCounts(dataset.database()), "0.5", 0.7)
+    plots.render(EvidenceCounts(dataset.database()), "0.5", 0.7)
 
 
 def case_render_alpha_bool(tmp_path, monkeypatch):
-    explorer.render(EvidenceCounts(dataset.database()), 0.3, True)
+    plots.render(EvidenceCounts(dataset.database()), 0.3, True)
 
 
 def case_explorer_alpha_string(tmp_path, monkeypatch):
-    explorer.alpha_explorer(alpha2="0.8")
+    widgets.alpha_explorer(alpha2="0.8")
 
 
 def case_explorer_step_string(tmp_path, monkeypatch):
-    explorer.alpha_explorer(step="0.1")
+    widgets.alpha_explorer(step="0.1")
+
+
+def case_explorer_precompute_string(tmp_path, monkeypatch):
+    widgets.alpha_explorer(precompute="yes")
+
+
+def case_picture_cache_size_zero(tmp_path, monkeypatch):
+    plots.PictureCache(maxsize=0)
 
 
 def case_draw_max_rows_zero(tmp_path, monkeypatch):
@@ -163,6 +171,8 @@ CASES = [
     (case_render_alpha_bool, LearningError, "alpha2"),
     (case_explorer_alpha_string, LearningError, "'0.8'"),
     (case_explorer_step_string, LearningError, "'0.1'"),
+    (case_explorer_precompute_string, LearningError, "precompute must be True or False, got 'yes'"),
+    (case_picture_cache_size_zero, LearningError, "positive integer, got 0"),
     (case_draw_max_rows_zero, CPNetError, "0"),
     (case_draw_label_on_missing_edge, CPNetError, "'B' -> 'A'"),
     (case_parameters_not_json, NotebookError, "not notebook JSON"),

@@ -1,12 +1,16 @@
-"""The alpha explorer: the pure render function and the headless sliders."""
+"""The alpha explorer: the pure render function, the picture cache and the headless sliders."""
 
+import asyncio
+import subprocess
+import sys
 
 import matplotlib.pyplot as plt
+import numpy as np
 import pytest
 
 from cpnet_lab.reproduction import dataset
 from cpnet_lab import learning
-from cpnet_lab.reproduction import explorer as widgets
+from cpnet_lab.reproduction import plots, widgets
 from cpnet_lab.errors import LearningError
 from cpnet_lab.reproduction.compare import PHASE_CLASSES
 
@@ -17,7 +21,7 @@ def counts():
 
 
 def test_render_is_the_learner_drawn(counts):
-    rendering = widgets.render(counts, dataset.ALPHA1, dataset.ALPHA2)
+    rendering = plots.render(counts, dataset.ALPHA1, dataset.ALPHA2)
     try:
         expected = learning.learn(counts, dataset.ALPHA1, dataset.ALPHA2)
         assert rendering.learned.parents == expected.parents
@@ -33,11 +37,11 @@ def test_render_is_the_learner_drawn(counts):
 
 
 def test_render_follows_thresholds_and_options(counts):
-    high = widgets.render(counts, 0.99, 0.99)
+    high = plots.render(counts, 0.99, 0.99)
     plt.close(high.figure)
     assert high.structure == "no edge"
     assert high.learned.structure.edges == []
-    vote = widgets.render(counts, dataset.ALPHA1, dataset.ALPHA2, cpt_rule="pairwise_vote")
+    vote = plots.render(counts, dataset.ALPHA1, dataset.ALPHA2, cpt_rule="pairwise_vote")
     plt.close(vote.figure)
     assert vote.learned.cpt.options.cpt_rule == "pairwise_vote"
     assert vote.optimum == learning.learn(counts, dataset.ALPHA1, dataset.ALPHA2,
@@ -46,11 +50,11 @@ def test_render_follows_thresholds_and_options(counts):
 
 def test_render_bad_input(counts):
     with pytest.raises(LearningError, match="alpha1"):
-        widgets.render(counts, 1.5, 0.5)
+        plots.render(counts, 1.5, 0.5)
     with pytest.raises(LearningError, match="nonsense"):
-        widgets.render(counts, 0.4, 0.5, nonsense=1)
+        plots.render(counts, 0.4, 0.5, nonsense=1)
     with pytest.raises(LearningError, match="EvidenceCounts"):
-        widgets.render(dataset.database(), 0.4, 0.5)
+        plots.render(dataset.database(), 0.4, 0.5)
 
 
 def test_explorer_sliders_and_rerender():
@@ -93,9 +97,9 @@ def test_explorer_bad_input(kwargs):
 
 def test_render_refuses_alpha_as_a_string(counts):
     with pytest.raises(LearningError, match="'0.5'"):
-        widgets.render(counts, "0.5", 0.7)
+        plots.render(counts, "0.5", 0.7)
     with pytest.raises(LearningError, match="alpha2.*True"):
-        widgets.render(counts, 0.5, True)
+        plots.render(counts, 0.5, True)
 
 
 def _extents(fig):
@@ -115,19 +119,12 @@ def _extents(fig):
 
 
 def _unique_nets(counts, step):
-    """One (alpha1, alpha2) per distinct drawing on a grid of thresholds."""
-    import json
-
-    import numpy as np
-
+    """One (alpha1, alpha2) per distinct picture on a grid of thresholds."""
     seen = {}
     grid = np.round(np.arange(0.0, 1.0 + step / 2, step), 6)
     for a1 in grid:
         for a2 in grid:
-            learned = learning.learn(counts, float(a1), float(a2))
-            net = learning.build_cpnet(learned)
-            key = json.dumps(net.to_dict(), sort_keys=True, default=str) + str(learned.structure.edges)
-            seen.setdefault(key, (float(a1), float(a2)))
+            seen.setdefault(plots.learned_at(counts, float(a1), float(a2)).key, (float(a1), float(a2)))
     return list(seen.values())
 
 
@@ -135,14 +132,14 @@ def _unique_nets(counts, step):
 def test_cpt_boxes_never_overlap_nodes_labels_or_each_other(counts, step):
     """Every distinct network on a grid of (α1, α2), on the shipped judgments and on the
     ranking-based reconstruction: fixed size, boxes clear and inside."""
-    figure = widgets.new_figure()
+    figure = plots.new_figure()
     ranking = learning.EvidenceCounts(dataset.database("ranking"))
     cases = [(counts, a1, a2) for a1, a2 in _unique_nets(counts, step)]
     cases += [(ranking, a1, a2) for a1, a2 in _unique_nets(ranking, step)]
     assert len(cases) > 10
     for counts, a1, a2 in cases:
-        rendering = widgets.render(counts, a1, a2, figure=figure)
-        assert rendering.figure.get_size_inches().tolist() == list(widgets.FIGSIZE)
+        rendering = plots.render(counts, a1, a2, figure=figure)
+        assert rendering.figure.get_size_inches().tolist() == list(plots.FIGSIZE)
         found = _extents(rendering.figure)
         assert len(found["cpt"]) == len(rendering.learned.parents) == len(found["node"]) == 9
         frame = rendering.figure.bbox.padded(0.5)      # half a pixel of rounding
@@ -167,6 +164,102 @@ def test_export_writes_alpha_stamped_files_beside_never_over_the_paper(tmp_path,
 
 
 def test_fresh_figure_and_in_place_redraw_draw_the_same(counts):
-    fresh = widgets.render(counts, 0.4, 0.5)
-    again = widgets.render(counts, 0.4, 0.5, figure=widgets.render(counts, 0.9, 0.9).figure)
+    fresh = plots.render(counts, 0.4, 0.5)
+    again = plots.render(counts, 0.4, 0.5, figure=plots.render(counts, 0.9, 0.9).figure)
     assert fresh.png() == again.png()
+
+
+def test_picture_names_no_threshold_and_export_does(counts, tmp_path):
+    rendering = plots.render(counts, dataset.ALPHA1, dataset.ALPHA2)
+    title = rendering.figure.axes[0].get_title()
+    assert title == f"Fig. 6: optimum {dataset.PAPER_OPTIMUM}" and "α" not in title
+    stamped = plots.draw_picture(rendering, stamp=True).axes[0].get_title()
+    assert stamped.startswith(f"α1 = {dataset.ALPHA1:.2f}, α2 = {dataset.ALPHA2:.2f}: Fig. 6")
+    written = plots.export(plots.learned_at(counts, 0.3, 0.8), tmp_path)
+    assert [p.name for p in written][0] == "fig6_cpnet_a1-0.30_a2-0.80.png"
+
+
+def test_picture_key_is_what_the_picture_shows(counts):
+    """Equal keys exactly when the drawn PNGs are equal, over every distinct picture of a grid."""
+    pictures = {}
+    figure = plots.new_figure()
+    for a1, a2 in _unique_nets(counts, 0.1) + [(0.3, 0.99), (0.6, 0.9), (0.0, 0.01), (0.02, 0.0)]:
+        rendering = plots.learned_at(counts, a1, a2)
+        png = plots.render(counts, a1, a2, figure=figure).png()
+        pictures.setdefault(rendering.key, set()).add(png)
+    assert len(pictures) > 5
+    assert all(len(pngs) == 1 for pngs in pictures.values())          # one picture per key
+    all_pngs = [next(iter(pngs)) for pngs in pictures.values()]
+    assert len(set(all_pngs)) == len(all_pngs)                        # one key per picture
+    base = plots.learned_at(counts, dataset.ALPHA1, dataset.ALPHA2)
+    relabelled = dict(base.edge_labels)
+    edge = next(iter(relabelled))
+    relabelled[edge] = "0.01"
+    assert plots.picture_key(base.net, relabelled, base.title) != base.key
+    assert plots.picture_key(base.net, base.edge_labels, base.title + " ") != base.key
+    assert plots.picture_key(base.net, dict(base.edge_labels), base.title) == base.key
+
+
+def test_cached_picture_is_the_fresh_drawing_and_readouts_stay_exact(counts):
+    explorer = widgets.alpha_explorer(alpha1=dataset.ALPHA1, alpha2=dataset.ALPHA2, precompute=False)
+    assert (explorer.cache.drawn, explorer.cache.hits) == (1, 0)
+    moves = [(None, 0.90), (None, 0.95), (0.40, None), (None, dataset.ALPHA2), (dataset.ALPHA1, None),
+             (None, 0.72), (None, 0.50), (None, 0.69)]
+    for a1, a2 in moves:
+        if a1 is not None:
+            explorer.alpha1_slider.value = a1
+        if a2 is not None:
+            explorer.alpha2_slider.value = a2
+        now = (explorer.alpha1_slider.value, explorer.alpha2_slider.value)
+        fresh = plots.render(counts, *now)
+        assert bytes(explorer.image.value) == fresh.png(), now
+        info = explorer.info.value
+        assert f"{now[0]:.2f}</span>" in info and f"{now[1]:.2f}</span>" in info
+        assert f">{fresh.structure}<" in info and f">{fresh.optimum}<" in info
+        assert explorer.rendering.learned.structure.edges == fresh.learned.structure.edges
+        assert explorer.table.value == fresh.cpt.to_html(index=False, border=0)
+    assert explorer.renders == 1 + len(moves)
+    # no edge at 0.90, 0.95 and α1 = 0.40: one drawing; back to Fig. 6 twice: none; 0.50: one
+    assert explorer.cache.drawn == 3 and explorer.cache.hits == len(moves) - 2
+    assert explorer.rendering.figure is None and not plt.get_fignums()
+
+
+def test_precompute_draws_one_picture_per_structure_on_the_slider_grid(counts):
+    explorer = widgets.alpha_explorer(step=0.05, precompute=False)
+    assert explorer.ahead == "off"
+    grid = np.round(np.arange(0.0, 1.0 + 0.025, 0.05), 6)
+    _, labels = learning.alpha_phase_map(counts, grid, grid)
+    drawn = explorer.precompute()
+    assert explorer.ahead == "done" and len(explorer.cache) == explorer.cache.drawn
+    assert drawn + 1 >= len(labels) >= drawn      # the start's picture was drawn already (or not one of them)
+    assert explorer.precompute() == 0             # nothing drawn twice
+    structures = {}
+    for a1 in grid:
+        for a2 in grid:
+            structures.setdefault(learning.structure_label(learning.learn(counts, a1, a2).parents), (a1, a2))
+    before = explorer.cache.drawn
+    for a1, a2 in structures.values():
+        explorer.alpha1_slider.value, explorer.alpha2_slider.value = float(a1), float(a2)
+    assert explorer.cache.drawn == before         # each structure's first grid point found its picture
+
+
+def test_in_a_running_loop_the_explorer_draws_ahead_while_idle():
+    async def session():
+        explorer = widgets.alpha_explorer(step=0.1)
+        assert explorer.ahead == "scheduled" and explorer.cache.drawn == 1
+        for _ in range(600):
+            if explorer.ahead != "scheduled":
+                break
+            await asyncio.sleep(0.05)
+        return explorer
+
+    explorer = asyncio.run(session())
+    assert explorer.ahead == "done" and explorer.cache.drawn > 3
+    assert widgets.alpha_explorer(step=0.1).ahead == "off"          # no loop: nothing scheduled
+
+
+def test_importing_the_stages_loads_neither_matplotlib_nor_ipywidgets():
+    code = ("import sys, cpnet_lab.reproduction, cpnet_lab.planning, cpnet_lab.validation\n"
+            "print(sorted({m.split('.')[0] for m in sys.modules} & {'matplotlib', 'ipywidgets'}))")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.strip() == "[]", done.stdout

@@ -1,4 +1,9 @@
-"""Stage 5: the paper's published results, the reconstructed data set, the one data-source loader and ``reproduce_paper``."""
+"""Stage 5: the paper's published results, the reconstructed data set, the one data-source loader and ``reproduce_paper``.
+
+The α explorer's drawing (:mod:`cpnet_lab.reproduction.plots`) and widgets
+(:mod:`cpnet_lab.reproduction.widgets`) are imported on their own, so
+importing the stage loads neither matplotlib nor ipywidgets.
+"""
 
 from __future__ import annotations
 
@@ -22,20 +27,15 @@ from cpnet_lab.reproduction.compare import (
     PHASE_CLASSES, structure_class, PhaseMap, phase_map, plot_alpha_phase_map, options_table,
     table2_comparison, plot_table2, options_summary,
 )
-from cpnet_lab.reproduction import explorer
-from cpnet_lab.reproduction.explorer import (
-    Rendering, render, AlphaExplorer, alpha_explorer,
-)
 
 
 
 __all__ = ['published', 'feasibility', 'subject', 'reconstruction', 'search', 'dataset', 'sources',
            'SOURCES', 'RECORDED_SOURCES', 'SIMULATED_SEED', 'RecordedSet', 'recorded_trajectories',
-           'DataSet', 'load_data', 'pipeline', 'compare', 'explorer', 'TABLE1_OUTCOMES', 'TABLE1_PAIRS',
+           'DataSet', 'load_data', 'pipeline', 'compare', 'TABLE1_OUTCOMES', 'TABLE1_PAIRS',
            'FIG4', 'FIG6_PARENTS', 'TABLE2_ROWS', 'PAPER_OPTIMUM', 'OUTCOMES', 'NAMES', 'SCORES',
            'JUDGMENTS', 'ALPHA1', 'ALPHA2', 'SEARCH_SEED', 'SUBJECT', 'database', 'orders_hold',
            'reproduction_window', 'reproduction_distance', 'Window', 'Check', 'check_reproduction',
            'SearchResult', 'search_dataset', 'Subject', 'human_likeness', 'summarise', 'Reproduction',
            'reproduce_paper', 'load_raw_database', 'PHASE_CLASSES', 'structure_class', 'PhaseMap',
-           'phase_map', 'plot_alpha_phase_map', 'options_table', 'table2_comparison', 'plot_table2', 'options_summary',
-           'Rendering', 'render', 'AlphaExplorer', 'alpha_explorer']
+           'phase_map', 'plot_alpha_phase_map', 'options_table', 'table2_comparison', 'plot_table2', 'options_summary']

@@ -101,8 +101,12 @@ def test_gallery_shows_its_images(pages):
     assert expected > 0 and count == expected
 
 
+#: The explorer of the notebook in front (a restored workspace may hold other notebooks' tabs, hidden).
+EXPLORER = ".jp-NotebookPanel:not(.lm-mod-hidden) .cpnet-alpha-explorer"
+
+
 def _explorer(page):
-    box = page.locator(".cpnet-alpha-explorer").first
+    box = page.locator(EXPLORER).first
     box.scroll_into_view_if_needed()
     return box
 
@@ -133,14 +137,14 @@ def _wait_change(box, before_src, seconds=30):
 
 def test_explorer_renders_and_follows_alpha2(pages):
     from cpnet_lab.learning import EvidenceCounts
-    from cpnet_lab.reproduction import dataset, explorer
+    from cpnet_lab.reproduction import dataset, plots
 
     page = _page(pages, "04_cpnet_structure_learning.ipynb")
     box = _explorer(page)
     img = box.locator("img").first
-    assert img.evaluate("i => i.naturalWidth") == int(explorer.FIGSIZE[0] * 100)
+    assert img.evaluate("i => i.naturalWidth") == int(plots.FIGSIZE[0] * 100)
     counts = EvidenceCounts(dataset.database())
-    at_08 = explorer.render(counts, dataset.ALPHA1, 0.8).optimum
+    at_08 = plots.learned_at(counts, dataset.ALPHA1, 0.8).optimum
     assert _optimum(box) == dataset.PAPER_OPTIMUM
     box.screenshot(path=str(SHOTS / "04_explorer_default.png"))
     side = box.locator(".cpnet-optimum").first.bounding_box()
@@ -149,15 +153,16 @@ def test_explorer_renders_and_follows_alpha2(pages):
     start = _picture(box)
     _set_slider(box, 1, 0.8)
     _wait_change(box, start)
-    page.wait_for_function("o => document.querySelector('.cpnet-optimum').textContent === o", arg=at_08)
+    page.wait_for_function("([s, o]) => document.querySelector(s).textContent === o",
+                           arg=[f"{EXPLORER} .cpnet-optimum", at_08])
     assert "0.80" in box.locator(".cpnet-alpha2").inner_text()
     box.screenshot(path=str(SHOTS / "04_explorer_alpha2_0.8.png"))
     moved = _picture(box)
     _set_slider(box, 1, dataset.ALPHA2)
     _wait_change(box, moved)
-    page.wait_for_function("o => document.querySelector('.cpnet-optimum').textContent === o",
-                           arg=dataset.PAPER_OPTIMUM)
-    assert img.evaluate("i => [i.naturalWidth, i.naturalHeight]") == [int(v * 100) for v in explorer.FIGSIZE]
+    page.wait_for_function("([s, o]) => document.querySelector(s).textContent === o",
+                           arg=[f"{EXPLORER} .cpnet-optimum", dataset.PAPER_OPTIMUM])
+    assert img.evaluate("i => [i.naturalWidth, i.naturalHeight]") == [int(v * 100) for v in plots.FIGSIZE]
 
 
 def test_explorer_export_shows_what_it_wrote(pages, lab):
