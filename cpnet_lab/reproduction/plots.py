@@ -55,7 +55,8 @@ class Rendering:
         The learned network (:func:`cpnet_lab.learning.build_cpnet`).
     cpt : pandas.DataFrame
         Every CPT row (:func:`cpnet_lab.learning.table2`: ``Variable``,
-        ``Condition``, ``Preference``, ``status``, ``printed``).
+        ``Condition``, ``Preference``, ``status``, ``printed``), made on
+        first use.
     optimum : str
         E.g. ``"000001111"``; ``?`` where a flagged row leaves it open.
     structure : str
@@ -66,6 +67,8 @@ class Rendering:
         :data:`MAX_EDGE_LABELS` edges).
     key : str
         :func:`picture_key` of the picture.
+    table_key : tuple
+        Everything ``cpt`` holds, cheap to compare: equal keys, equal tables.
     figure : matplotlib.figure.Figure or None
         The drawn picture (:func:`render`); None when only learned
         (:func:`learned_at`).
@@ -73,7 +76,6 @@ class Rendering:
 
     learned: Learned
     net: object
-    cpt: object
     optimum: str
     structure: str
     alpha1: float
@@ -81,6 +83,22 @@ class Rendering:
     edge_labels: dict = field(default_factory=dict)
     key: str = ""
     figure: object = None
+    _cpt: object = field(default=None, repr=False)
+
+    @property
+    def cpt(self):
+        """Every CPT row as :func:`cpnet_lab.learning.table2` lays them out (the explorer's table)."""
+        if self._cpt is None:
+            self._cpt = table2(self.learned)[["Variable", "Condition", "Preference", "status", "printed"]]
+        return self._cpt
+
+    @property
+    def table_key(self) -> tuple:
+        """The parents, the CPT rows (variable, condition, preference, status), the optimum: ``cpt`` as a key."""
+        parents = tuple((child, tuple(ps)) for child, ps in self.learned.parents.items())
+        rows = tuple((r.variable, tuple(sorted(r.condition.items())), r.preference, r.status)
+                     for r in self.learned.cpt.rows)
+        return parents, rows, self.optimum
 
     @property
     def title(self) -> str:
@@ -188,8 +206,7 @@ def learned_at(counts: EvidenceCounts, alpha1: float, alpha2: float, **options) 
     edges = set(learned.structure.edges)
     labels = {(p, c): f"{float(score):.2f}" for p, c, score in learned.structure.candidates
               if (p, c) in edges} if len(edges) <= MAX_EDGE_LABELS else {}
-    rows = table2(learned)[["Variable", "Condition", "Preference", "status", "printed"]]
-    rendering = Rendering(learned, net, rows, learned.optimum_string, structure_class(learned.parents),
+    rendering = Rendering(learned, net, learned.optimum_string, structure_class(learned.parents),
                           alpha1, alpha2, labels)
     rendering.key = picture_key(net, labels, rendering.title)
     return rendering

@@ -106,6 +106,7 @@ class AlphaExplorer:
         self.exported = []
         self.ahead = "off"
         self.cache = plots.PictureCache(reuse_figure=reuse_figure)
+        self._tables = {}
         self._export_dir = export_dir
         slider = dict(min=0.0, max=1.0, step=self.step, continuous_update=False, readout_format=".2f")
         self.alpha1_slider = widgets.FloatSlider(value=alpha1, description="α1", **slider)
@@ -147,12 +148,22 @@ class AlphaExplorer:
         """
         rendering = learned_at(self.counts, self.alpha1_slider.value, self.alpha2_slider.value,
                                **self.options)
-        self.info.value = _info_html(rendering)
+        # The picture first: once the readouts show the new thresholds, the picture is the new one.
         self.image.value = self.cache.png(rendering)
-        self.table.value = rendering.cpt.to_html(index=False, border=0)
+        self.info.value = _info_html(rendering)
+        self.table.value = self._table_html(rendering)
         self.rendering = rendering
         self.renders += 1
         return rendering
+
+    def _table_html(self, rendering: Rendering) -> str:
+        """The CPT table as HTML, made once per distinct table (pandas is the slow part of an update)."""
+        key = rendering.table_key
+        if key not in self._tables:
+            if len(self._tables) >= self.cache.maxsize:
+                self._tables.pop(next(iter(self._tables)))
+            self._tables[key] = rendering.cpt.to_html(index=False, border=0)
+        return self._tables[key]
 
     def _slider_grid(self) -> np.ndarray:
         grid = np.arange(0.0, 1.0 + self.step / 2, self.step)

@@ -1,0 +1,147 @@
+"""The α explorer in JupyterLab, in Chromium: sliders moved, readouts and picture follow.
+
+A scratch notebook under ``notebooks/build/`` of the served copy (ignored by
+git, so the suite's clean-``git status`` check is not affected) shows the
+default explorer, ``widgets.alpha_explorer()``.  Each move is checked against
+the package computed here: the readouts (α1, α2, structure, edge count,
+optimum) and the very PNG bytes of the picture the page shows.
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+
+import pytest
+
+from lab_page import SHOTS, error_outputs, open_notebook, run_all, shutdown_kernel
+
+from cpnet_lab.learning import EvidenceCounts
+from cpnet_lab.reproduction import dataset, plots
+
+NOTEBOOK = "build/explorer_check.ipynb"
+PANEL = ".jp-NotebookPanel:not(.lm-mod-hidden) .cpnet-alpha-explorer"
+#: The picture is decoded and laid out (an <img> in the DOM may still be empty or 0 px high).
+_SHOWN = """s => { const i = document.querySelector(s + ' img');
+    return !!i && i.complete && i.naturalWidth > 0 && i.getBoundingClientRect().height > 0; }"""
+_PNG = """async s => { const i = document.querySelector(s + ' img');
+    const bytes = new Uint8Array(await (await fetch(i.src)).arrayBuffer());
+    let text = ''; for (let k = 0; k < bytes.length; k++) text += String.fromCharCode(bytes[k]);
+    return btoa(text); }"""
+_ARRIVED = """([s, a1, a2, src]) => { const box = document.querySelector(s), i = box.querySelector('img');
+    return box.querySelector('.cpnet-alpha1').textContent === a1 &&
+           box.querySelector('.cpnet-alpha2').textContent === a2 &&
+           (src === null || (i.src !== src && i.complete && i.naturalWidth > 0)); }"""
+
+
+@pytest.fixture(scope="module")
+def explorer_page(lab, browser_context):
+    base, token, checkout = lab
+    folder = checkout / "notebooks" / "build"
+    folder.mkdir(exist_ok=True)
+    source = "from cpnet_lab.reproduction import widgets\nexplorer = widgets.alpha_explorer()\nexplorer"
+    (folder / "explorer_check.ipynb").write_text(json.dumps({
+        "cells": [{"cell_type": "code", "execution_count": None, "id": "explorer", "metadata": {},
+                   "outputs": [], "source": source}],
+        "metadata": {"kernelspec": {"name": "python3", "display_name": "Python 3", "language": "python"}},
+        "nbformat": 4, "nbformat_minor": 5}))
+    page = open_notebook(browser_context, base, token, NOTEBOOK)
+    run_all(page)
+    assert not error_outputs(page), error_outputs(page)
+    page.wait_for_function(_SHOWN, arg=PANEL, timeout=120_000)
+    page.locator(PANEL).scroll_into_view_if_needed()
+    yield page
+    page.close()
+    shutdown_kernel(base, token, "explorer_check.ipynb")
+
+
+def _readouts(page) -> dict:
+    box = page.locator(PANEL)
+    return {name: box.locator(f".cpnet-{name}").inner_text()
+            for name in ("alpha1", "alpha2", "structure", "edges", "optimum")}
+
+
+def _expected(a1: float, a2: float) -> tuple[dict, bytes]:
+    r = plots.learned_at(EvidenceCounts(dataset.database()), a1, a2)
+    readouts = {"alpha1": f"{a1:.2f}", "alpha2": f"{a2:.2f}", "structure": r.structure,
+                "edges": str(len(r.learned.structure.edges)), "optimum": r.optimum}
+    return readouts, r.png()
+
+
+def _shown_png(page) -> bytes:
+    return base64.b64decode(page.evaluate(_PNG, PANEL))
+
+
+def _src(page) -> str:
+    return page.locator(PANEL).locator("img").get_attribute("src")
+
+
+def _type_value(page, index: int, value: float):
+    readout = page.locator(PANEL).locator(".widget-readout").nth(index)
+    readout.click()
+    readout.press("Control+a")
+    readout.type(f"{value:.2f}")
+    readout.press("Enter")
+
+
+def _drag(page, index: int, value: float) -> float:
+    box = page.locator(PANEL)
+    track = box.locator(".noUi-target").nth(index).bounding_box()
+    handle = box.locator(".noUi-handle").nth(index).bounding_box()
+    y = handle["y"] + handle["height"] / 2
+    page.mouse.move(handle["x"] + handle["width"] / 2, y)
+    page.mouse.down()
+    page.mouse.move(track["x"] + value * track["width"], y, steps=5)
+    page.mouse.up()
+    return float(box.locator(".widget-readout").nth(index).inner_text())
+
+
+def _arrive(page, a1: float, a2: float, old_src: str | None):
+    page.wait_for_function(_ARRIVED, arg=[PANEL, f"{a1:.2f}", f"{a2:.2f}", old_src], timeout=60_000)
+
+
+def test_sliders_move_readouts_and_picture(explorer_page):
+    page = explorer_page
+    readouts, png = _expected(dataset.ALPHA1, dataset.ALPHA2)
+    assert readouts["structure"] == "Fig. 6" and readouts["optimum"] == dataset.PAPER_OPTIMUM
+    assert _readouts(page) == readouts
+    assert _shown_png(page) == png
+    size = page.locator(PANEL).locator("img").evaluate("i => [i.naturalWidth, i.naturalHeight]")
+    assert size == [int(v * 100) for v in plots.FIGSIZE]
+    page.locator(PANEL).screenshot(path=str(SHOTS / "explorer_default.png"))
+
+    # α2 up: no edge, a new picture
+    before = _src(page)
+    _type_value(page, 1, 0.80)
+    _arrive(page, dataset.ALPHA1, 0.80, before)
+    readouts, png = _expected(dataset.ALPHA1, 0.80)
+    assert _readouts(page) == readouts and readouts["structure"] == "no edge"
+    assert _shown_png(page) == png
+
+    # α1 up at α2 = 0.80: still no edge, so the same picture, and the readouts follow
+    before = _src(page)
+    _type_value(page, 0, 0.40)
+    _arrive(page, 0.40, 0.80, None)
+    assert _readouts(page) == _expected(0.40, 0.80)[0]
+    assert _src(page) == before
+
+    # α2 down with the mouse, to dense networks: whatever value the drag lands on, picture and readouts match it
+    before = _src(page)
+    landed = _drag(page, 1, 0.45)
+    assert landed < 0.6
+    _arrive(page, 0.40, landed, before)
+    readouts, png = _expected(0.40, landed)
+    assert _readouts(page) == readouts and int(readouts["edges"]) > 8
+    assert _shown_png(page) == png
+    page.locator(PANEL).screenshot(path=str(SHOTS / "explorer_moved.png"))
+
+    # back to the defaults: Fig. 6 again (from the cache)
+    _type_value(page, 0, dataset.ALPHA1)
+    _arrive(page, dataset.ALPHA1, landed, None)
+    before = _src(page)
+    _type_value(page, 1, dataset.ALPHA2)
+    _arrive(page, dataset.ALPHA1, dataset.ALPHA2, before)
+    readouts, png = _expected(dataset.ALPHA1, dataset.ALPHA2)
+    assert _readouts(page) == readouts
+    assert _shown_png(page) == png
+    assert not error_outputs(page)
