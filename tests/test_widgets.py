@@ -218,9 +218,20 @@ def test_cached_picture_is_the_fresh_drawing_and_readouts_stay_exact(counts):
         assert f">{fresh.structure}<" in info and f">{fresh.optimum}<" in info
         assert explorer.rendering.learned.structure.edges == fresh.learned.structure.edges
         assert explorer.table.value == fresh.cpt.to_html(index=False, border=0)
+    shown = []
+    explorer.info.observe(lambda change: shown.append(change["new"]), names="value")
+    explorer.alpha2_slider.value = 0.30                          # not drawn yet: says so, then the picture
+    assert len(shown) == 2 and "cpnet-drawing" in shown[0] and "cpnet-drawing" not in shown[1]
+    assert "0.30</span>" in shown[0] and shown[0].replace(
+        "<br><i class='cpnet-drawing'>drawing this network…</i>", "") == shown[1]
+    shown.clear()
+    explorer.alpha2_slider.value = 0.95                          # drawn before: the final readouts at once
+    assert len(shown) == 1 and "cpnet-drawing" not in shown[0]
+    explorer.alpha2_slider.value = 0.69
+    moves += [(None, 0.30), (None, 0.95), (None, 0.69)]
     assert explorer.renders == 1 + len(moves)
     # no edge at 0.90, 0.95 and α1 = 0.40: one drawing; back to Fig. 6 twice: none; 0.50: one
-    assert explorer.cache.drawn == 3 and explorer.cache.hits == len(moves) - 2
+    assert explorer.cache.drawn == 4 and explorer.cache.hits == len(moves) - 3
     assert explorer.rendering.figure is None and not plt.get_fignums()
 
 

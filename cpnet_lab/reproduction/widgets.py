@@ -41,14 +41,15 @@ __all__ = ["AlphaExplorer", "alpha_explorer", "render", "learned_at", "Rendering
 _ROWS_PER_STEP = 8
 
 
-def _info_html(rendering: Rendering) -> str:
+def _info_html(rendering: Rendering, drawing: bool = False) -> str:
     edges = len(rendering.learned.structure.edges)
+    note = "<br><i class='cpnet-drawing'>drawing this network…</i>" if drawing else ""
     return ("<div style='font-family: sans-serif; font-size: 13px; line-height: 1.6'>"
             f"<b>α1</b> = <span class='cpnet-alpha1'>{rendering.alpha1:.2f}</span><br>"
             f"<b>α2</b> = <span class='cpnet-alpha2'>{rendering.alpha2:.2f}</span><br>"
             f"<b>structure</b>: <span class='cpnet-structure'>{html.escape(rendering.structure)}</span> "
             f"(<span class='cpnet-edges'>{edges}</span> edge{'s' if edges != 1 else ''})<br>"
-            f"<b>optimum</b>: <code class='cpnet-optimum'>{rendering.optimum}</code></div>")
+            f"<b>optimum</b>: <code class='cpnet-optimum'>{rendering.optimum}</code>{note}</div>")
 
 
 class AlphaExplorer:
@@ -66,7 +67,8 @@ class AlphaExplorer:
         100 dpi (shown at most that wide, smaller on a narrow page, in
         proportion).  It names no threshold; the readouts do.
     info : ipywidgets.HTML
-        The readouts: α1, α2, the structure's class and edge count, the optimum.
+        The readouts: α1, α2, the structure's class and edge count, the optimum;
+        while a network not drawn before is being drawn, they say so.
     export_button : ipywidgets.Button
         Saves the current picture, α-stamped, and the CPT table
         (:func:`cpnet_lab.reproduction.plots.export`); ``export_note`` lists
@@ -148,7 +150,10 @@ class AlphaExplorer:
         """
         rendering = learned_at(self.counts, self.alpha1_slider.value, self.alpha2_slider.value,
                                **self.options)
-        # The picture first: once the readouts show the new thresholds, the picture is the new one.
+        if rendering.key not in self.cache:
+            # A network not drawn yet: the readouts now, saying the picture is on its way.
+            self.info.value = _info_html(rendering, drawing=True)
+        # Then the picture, then the final readouts: once they show, the picture is the new one.
         self.image.value = self.cache.png(rendering)
         self.info.value = _info_html(rendering)
         self.table.value = self._table_html(rendering)
@@ -223,7 +228,7 @@ class AlphaExplorer:
             loop.call_later(0.01, step)
 
         self.ahead = "scheduled"
-        loop.call_later(0.2, step)
+        loop.call_later(1.0, step)                 # after the cell, once its output is shown
         return True
 
     def export(self, button=None) -> list[Path]:

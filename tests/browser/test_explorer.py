@@ -29,7 +29,7 @@ _PNG = """async s => { const i = document.querySelector(s + ' img');
     let text = ''; for (let k = 0; k < bytes.length; k++) text += String.fromCharCode(bytes[k]);
     return btoa(text); }"""
 _ARRIVED = """([s, a1, a2, src]) => { const box = document.querySelector(s), i = box.querySelector('img');
-    return box.querySelector('.cpnet-alpha1').textContent === a1 &&
+    return !box.querySelector('.cpnet-drawing') && box.querySelector('.cpnet-alpha1').textContent === a1 &&
            box.querySelector('.cpnet-alpha2').textContent === a2 &&
            (src === null || (i.src !== src && i.complete && i.naturalWidth > 0)); }"""
 
