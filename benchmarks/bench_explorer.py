@@ -9,9 +9,11 @@ when the sliders reach them.  Playwright drags the α2 handle with the mouse
 its own picture, first to pictures not drawn yet ("first draw"), then back to
 pictures drawn before ("cached"), in ``ROUNDS`` rounds, each on a fresh
 explorer (the cell is run again).  In the page, a capture listener stamps the
-``pointerup``, the image's ``load`` event stamps the new picture and a
-mutation observer the readouts beside it, so the time is what the user waits
-(kernel round trip, learning, drawing if needed, PNG, transfer, decoding).
+``pointerup``; the new picture is stamped when it is visible and loaded (the
+explorer stacks the pictures it has sent and shows one: a style change for a
+picture sent before, an image ``load`` event for a new one) and a mutation
+observer stamps the readouts beside it, so the time is what the user waits
+(kernel round trip, learning, drawing, PNG, transfer and decoding if needed).
 Whether a move needed a drawing is decided here from the readouts, with the
 explorer's own key (:func:`cpnet_lab.reproduction.plots.picture_key`).
 The time the explorer needs to draw ahead (``precompute``) is measured in
@@ -47,18 +49,28 @@ MIN_STEPS = 3
 NOTEBOOK = "bench_explorer.ipynb"
 PANEL = ".jp-NotebookPanel:not(.lm-mod-hidden) .cpnet-alpha-explorer"
 
-#: The explorer's image in the notebook in front, once its PNG is decoded and laid out (not merely in the DOM).
-_SHOWN = """s => { const i = document.querySelector(s + ' img');
+_VISIBLE = ("const visible = s => Array.from(document.querySelectorAll(s + ' img'))"
+            ".find(i => getComputedStyle(i).visibility === 'visible');")
+#: The explorer's picture in the notebook in front, decoded and laid out (not merely in the DOM), and new.
+_SHOWN = "s => { " + _VISIBLE + """ const i = visible(s);
     return !!i && i.complete && i.naturalWidth > 0 && i.getBoundingClientRect().height > 0 &&
            i !== window.__img; }"""
-_WATCH = """s => {
-    const box = document.querySelector(s), img = box.querySelector('img');
-    window.__img = img; window.__up = 0; window.__loaded = 0; window.__info = 0;
+#: Stamps: the pointerup, the readouts' update, the moment another picture is visible and loaded
+#: (a picture sent before is shown by a style change; a new one also waits for its load event).
+_WATCH = "s => { " + _VISIBLE + """
+    const box = document.querySelector(s);
+    window.__img = visible(s); window.__shown = window.__img;
+    window.__up = 0; window.__loaded = 0; window.__info = 0;
     if (!window.__watching) {
         document.addEventListener('pointerup', () => { window.__up = performance.now(); }, true);
         window.__watching = true;
     }
-    img.addEventListener('load', () => { window.__loaded = performance.now(); });
+    const check = () => { const i = visible(s);
+        if (i && i !== window.__shown && i.complete && i.naturalWidth > 0) {
+            window.__shown = i; window.__loaded = performance.now(); } };
+    document.addEventListener('load', check, true);
+    new MutationObserver(check).observe(box.querySelector('.cpnet-pictures'),
+        {attributes: true, attributeFilter: ['style'], subtree: true, childList: true});
     const info = box.querySelector('.cpnet-alpha2').closest('.widget-html');
     new MutationObserver(() => { window.__info = performance.now(); })
         .observe(info, {childList: true, subtree: true, characterData: true});
@@ -218,8 +230,9 @@ def main():
                f"(α1 = {dataset.ALPHA1:g}, the data set's `ALPHA1`) with the mouse, {moves} moves in "
                f"{ROUNDS} rounds on a fresh explorer each: first to the middle of each α2 interval with its "
                f"own picture ({len(first_pass)} values), then back to all {len(second_pass)} in shuffled "
-               "order; time from the page's pointerup to the new image's load event (readouts: to the "
-               "readout widget's update). 'first draw' moves reach a network not drawn yet by that "
+               "order; time from the page's pointerup until the new picture is visible and loaded (a "
+               "picture sent before is shown by a style change, a new one after its image's load event; "
+               "readouts: to the readout widget's update). 'first draw' moves reach a network not drawn yet by that "
                "explorer, 'cached' ones a network drawn before"
                + (f"; {len(same)} moves kept the same picture (readouts only, median "
                   f"{statistics.median(same):.0f} ms)" if same else "")

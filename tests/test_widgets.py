@@ -202,7 +202,7 @@ def test_picture_key_is_what_the_picture_shows(counts):
 
 def test_cached_picture_is_the_fresh_drawing_and_readouts_stay_exact(counts):
     explorer = widgets.alpha_explorer(alpha1=dataset.ALPHA1, alpha2=dataset.ALPHA2, precompute=False)
-    assert (explorer.cache.drawn, explorer.cache.hits) == (1, 0)
+    assert explorer.cache.drawn == 1 and len(explorer.pictures.children) == 1
     moves = [(None, 0.90), (None, 0.95), (0.40, None), (None, dataset.ALPHA2), (dataset.ALPHA1, None),
              (None, 0.72), (None, 0.50), (None, 0.69)]
     for a1, a2 in moves:
@@ -231,7 +231,9 @@ def test_cached_picture_is_the_fresh_drawing_and_readouts_stay_exact(counts):
     moves += [(None, 0.30), (None, 0.95), (None, 0.69)]
     assert explorer.renders == 1 + len(moves)
     # no edge at 0.90, 0.95 and α1 = 0.40: one drawing; back to Fig. 6 twice: none; 0.50: one
-    assert explorer.cache.drawn == 4 and explorer.cache.hits == len(moves) - 3
+    assert explorer.cache.drawn == 4 == len(explorer.pictures.children)
+    visible = [i for i in explorer.pictures.children if i.layout.visibility == "visible"]
+    assert visible == [explorer.image]                          # one picture shown, the others hidden
     assert explorer.rendering.figure is None and not plt.get_fignums()
 
 

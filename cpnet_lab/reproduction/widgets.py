@@ -13,9 +13,12 @@ one picture per structure the sliders can reach (found with
 releases find their picture already drawn.  Drawing ahead runs in the
 kernel's own thread, between messages, never beside other drawing.
 
-The picture is sent as PNG bytes of an ``ipywidgets.Image``: no output area
-is cleared, so the page does not jump (``benchmarks/bench_explorer.py``
-times an update in a browser).  Everything works headless too: setting a
+Each picture is sent to the page once, as the PNG bytes of its own
+``ipywidgets.Image``; the images lie stacked in one grid cell and only the
+current one is visible, so a release that finds its picture drawn sends no
+image at all, only which one to show.  No output area is cleared and the
+cell never changes size, so the page does not jump
+(``benchmarks/bench_explorer.py`` times an update in a browser).  Everything works headless too: setting a
 slider's ``value`` updates the explorer.
 """
 
@@ -24,6 +27,7 @@ from __future__ import annotations
 import asyncio
 import html
 import numbers
+from collections import OrderedDict
 from pathlib import Path
 
 import numpy as np
@@ -63,9 +67,13 @@ class AlphaExplorer:
     alpha1_slider, alpha2_slider : ipywidgets.FloatSlider
         Range [0, 1], ``continuous_update=False`` (one update per release).
     image : ipywidgets.Image
-        The network, PNG, :data:`~cpnet_lab.reproduction.plots.FIGSIZE` at
-        100 dpi (shown at most that wide, smaller on a narrow page, in
-        proportion).  It names no threshold; the readouts do.
+        The visible picture: the network, PNG,
+        :data:`~cpnet_lab.reproduction.plots.FIGSIZE` at 100 dpi (shown at
+        most that wide, smaller on a narrow page, in proportion).  It names
+        no threshold; the readouts do.
+    pictures : ipywidgets.GridBox
+        One image per picture sent so far, stacked; all but ``image`` hidden
+        (CSS class ``cpnet-pictures``).
     info : ipywidgets.HTML
         The readouts: α1, α2, the structure's class and edge count, the optimum;
         while a network not drawn before is being drawn, they say so.
@@ -109,6 +117,8 @@ class AlphaExplorer:
         self.ahead = "off"
         self.cache = plots.PictureCache(reuse_figure=reuse_figure)
         self._tables = {}
+        self._images = OrderedDict()
+        self.image = None
         self._export_dir = export_dir
         slider = dict(min=0.0, max=1.0, step=self.step, continuous_update=False, readout_format=".2f")
         self.alpha1_slider = widgets.FloatSlider(value=alpha1, description="α1", **slider)
@@ -116,9 +126,10 @@ class AlphaExplorer:
         # The picture keeps its proportions and shrinks with a narrow page (the readout stays
         # beside it); its size never depends on the thresholds.
         width = int(FIGSIZE[0] * plots._DPI)
-        self.image = widgets.Image(format="png", layout=widgets.Layout(
-            flex="1 1 auto", min_width="320px", max_width=f"{width}px", height="auto",
-            object_fit="contain"))
+        self.pictures = widgets.GridBox(layout=widgets.Layout(
+            flex="1 1 auto", min_width="320px", max_width=f"{width}px",
+            grid_template_columns="100%", grid_template_rows="auto"))
+        self.pictures.add_class("cpnet-pictures")
         self.info = widgets.HTML()
         self.export_button = widgets.Button(description="Export", icon="download",
                                             tooltip="save this network and its CPT table, α-stamped")
@@ -127,7 +138,7 @@ class AlphaExplorer:
         side = widgets.VBox([self.info, self.export_button, self.export_note],
                             layout=widgets.Layout(flex="0 0 210px", margin="0 0 0 12px"))
         self.widget = widgets.VBox([widgets.HBox([self.alpha1_slider, self.alpha2_slider]),
-                                    widgets.HBox([self.image, side]), self.table])
+                                    widgets.HBox([self.pictures, side]), self.table])
         self.widget.add_class("cpnet-alpha-explorer")
         self.update()
         self.alpha1_slider.observe(self.update, names="value")
@@ -154,12 +165,41 @@ class AlphaExplorer:
             # A network not drawn yet: the readouts now, saying the picture is on its way.
             self.info.value = _info_html(rendering, drawing=True)
         # Then the picture, then the final readouts: once they show, the picture is the new one.
-        self.image.value = self.cache.png(rendering)
+        self._show(self._image_for(rendering))
         self.info.value = _info_html(rendering)
         self.table.value = self._table_html(rendering)
         self.rendering = rendering
         self.renders += 1
         return rendering
+
+    def _image_for(self, rendering: Rendering):
+        """The page's image of the rendering's picture; a new hidden one (drawn if need be) the first time."""
+        import ipywidgets as widgets
+
+        image = self._images.get(rendering.key)
+        if image is not None:
+            self._images.move_to_end(rendering.key)
+            return image
+        image = widgets.Image(value=self.cache.png(rendering), format="png", layout=widgets.Layout(
+            grid_area="1 / 1 / 2 / 2", width="100%", height="auto", object_fit="contain",
+            visibility="hidden"))
+        self._images[rendering.key] = image
+        children = list(self.pictures.children) + [image]
+        while len(self._images) > self.cache.maxsize:
+            oldest = self._images.pop(next(k for k, v in self._images.items() if v is not self.image))
+            children.remove(oldest)
+            oldest.close()
+        self.pictures.children = tuple(children)
+        return image
+
+    def _show(self, image):
+        """Make ``image`` the visible picture (shown first, then the old one hidden: no blank frame)."""
+        if image is self.image:
+            return
+        image.layout.visibility = "visible"
+        if self.image is not None:
+            self.image.layout.visibility = "hidden"
+        self.image = image
 
     def _table_html(self, rendering: Rendering) -> str:
         """The CPT table as HTML, made once per distinct table (pandas is the slow part of an update)."""
@@ -190,8 +230,8 @@ class AlphaExplorer:
                 seen.add(label)
                 i, j = np.argwhere(codes == code)[0]
                 rendering = learned_at(self.counts, float(chunk[i]), float(grid[j]), **self.options)
-                if rendering.key not in self.cache:
-                    self.cache.png(rendering)
+                if rendering.key not in self._images:
+                    self._image_for(rendering)            # drawn and sent to the page, hidden
                     yield
 
     def precompute(self) -> int:
@@ -288,8 +328,8 @@ def alpha_explorer(db: PreferenceDatabase | None = None, alpha1: float = dataset
     >>> explorer = alpha_explorer(alpha2=0.8)
     >>> explorer.rendering.structure, bytes(explorer.image.value[:4]), explorer.cache.drawn
     ('no edge', b'\\x89PNG', 1)
-    >>> explorer.alpha2_slider.value = 0.9                  # the same network: no new drawing
-    >>> explorer.rendering.alpha2, explorer.cache.drawn, explorer.cache.hits
+    >>> explorer.alpha2_slider.value = 0.9                  # the same network: nothing drawn or sent
+    >>> explorer.rendering.alpha2, explorer.cache.drawn, len(explorer.pictures.children)
     (0.9, 1, 1)
     """
     db = db if db is not None else dataset.database()

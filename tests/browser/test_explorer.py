@@ -21,17 +21,22 @@ from cpnet_lab.reproduction import dataset, plots
 
 NOTEBOOK = "build/explorer_check.ipynb"
 PANEL = ".jp-NotebookPanel:not(.lm-mod-hidden) .cpnet-alpha-explorer"
+#: The visible picture of the explorer (the others are stacked under it, hidden).
+_VISIBLE = ("const visible = s => Array.from(document.querySelectorAll(s + ' img'))"
+            ".find(i => getComputedStyle(i).visibility === 'visible');")
 #: The picture is decoded and laid out (an <img> in the DOM may still be empty or 0 px high).
-_SHOWN = """s => { const i = document.querySelector(s + ' img');
+_SHOWN = "s => { " + _VISIBLE + """ const i = visible(s);
     return !!i && i.complete && i.naturalWidth > 0 && i.getBoundingClientRect().height > 0; }"""
-_PNG = """async s => { const i = document.querySelector(s + ' img');
+_PNG = "async s => { " + _VISIBLE + """ const i = visible(s);
     const bytes = new Uint8Array(await (await fetch(i.src)).arrayBuffer());
     let text = ''; for (let k = 0; k < bytes.length; k++) text += String.fromCharCode(bytes[k]);
     return btoa(text); }"""
-_ARRIVED = """([s, a1, a2, src]) => { const box = document.querySelector(s), i = box.querySelector('img');
+_ARRIVED = "([s, a1, a2, src]) => { " + _VISIBLE + """ const box = document.querySelector(s), i = visible(s);
     return !box.querySelector('.cpnet-drawing') && box.querySelector('.cpnet-alpha1').textContent === a1 &&
            box.querySelector('.cpnet-alpha2').textContent === a2 &&
-           (src === null || (i.src !== src && i.complete && i.naturalWidth > 0)); }"""
+           !!i && (src === null || (i.src !== src && i.complete && i.naturalWidth > 0)); }"""
+_SRC = "s => { " + _VISIBLE + " return visible(s).src; }"
+_SIZE = "s => { " + _VISIBLE + " const i = visible(s); return [i.naturalWidth, i.naturalHeight]; }"
 
 
 @pytest.fixture(scope="module")
@@ -73,7 +78,7 @@ def _shown_png(page) -> bytes:
 
 
 def _src(page) -> str:
-    return page.locator(PANEL).locator("img").get_attribute("src")
+    return page.evaluate(_SRC, PANEL)
 
 
 def _type_value(page, index: int, value: float):
@@ -106,7 +111,7 @@ def test_sliders_move_readouts_and_picture(explorer_page):
     assert readouts["structure"] == "Fig. 6" and readouts["optimum"] == dataset.PAPER_OPTIMUM
     assert _readouts(page) == readouts
     assert _shown_png(page) == png
-    size = page.locator(PANEL).locator("img").evaluate("i => [i.naturalWidth, i.naturalHeight]")
+    size = page.evaluate(_SIZE, PANEL)
     assert size == [int(v * 100) for v in plots.FIGSIZE]
     page.locator(PANEL).screenshot(path=str(SHOTS / "explorer_default.png"))
 

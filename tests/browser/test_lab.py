@@ -111,8 +111,13 @@ def _explorer(page):
     return box
 
 
+def _visible_image(box):
+    """The picture shown (the explorer stacks the pictures it has sent, all others hidden)."""
+    return box.locator("img").filter(visible=True).first
+
+
 def _picture(box) -> str:
-    return box.locator("img").first.get_attribute("src")
+    return _visible_image(box).get_attribute("src")
 
 
 def _optimum(box) -> str:
@@ -141,7 +146,7 @@ def test_explorer_renders_and_follows_alpha2(pages):
 
     page = _page(pages, "04_cpnet_structure_learning.ipynb")
     box = _explorer(page)
-    img = box.locator("img").first
+    img = _visible_image(box)
     assert img.evaluate("i => i.naturalWidth") == int(plots.FIGSIZE[0] * 100)
     counts = EvidenceCounts(dataset.database())
     at_08 = plots.learned_at(counts, dataset.ALPHA1, 0.8).optimum
