@@ -18,8 +18,9 @@ Each picture is sent to the page once, as the PNG bytes of its own
 current one is visible, so a release that finds its picture drawn sends no
 image at all, only which one to show.  No output area is cleared and the
 cell never changes size, so the page does not jump
-(``benchmarks/bench_explorer.py`` times an update in a browser).  Everything works headless too: setting a
-slider's ``value`` updates the explorer.
+(``benchmarks/bench_explorer.py`` times an update in a browser).
+Everything works headless too: setting a slider's ``value`` updates the
+explorer.
 """
 
 from __future__ import annotations
@@ -161,7 +162,7 @@ class AlphaExplorer:
         """
         rendering = learned_at(self.counts, self.alpha1_slider.value, self.alpha2_slider.value,
                                **self.options)
-        if rendering.key not in self.cache:
+        if rendering.key not in self._images and rendering.key not in self.cache:
             # A network not drawn yet: the readouts now, saying the picture is on its way.
             self.info.value = _info_html(rendering, drawing=True)
         # Then the picture, then the final readouts: once they show, the picture is the new one.
