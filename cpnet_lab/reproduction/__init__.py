@@ -1,4 +1,9 @@
-"""Stage 5: the paper's published results, the reconstructed data set, the one data-source loader and ``reproduce_paper``."""
+"""Stage 5: the paper's published results, the reconstructed data set, the one data-source loader and ``reproduce_paper``.
+
+The α explorer's drawing (:mod:`cpnet_lab.reproduction.plots`) and widgets
+(:mod:`cpnet_lab.reproduction.widgets`) are imported on their own, so
+importing the stage loads neither matplotlib nor ipywidgets.
+"""
 
 from __future__ import annotations
 
@@ -24,15 +29,10 @@ from cpnet_lab.reproduction.compare import (
 )
 from cpnet_lab.reproduction import plots
 from cpnet_lab.reproduction.plots import plot_alpha_phase_map, plot_table2
-from cpnet_lab.reproduction import explorer
-from cpnet_lab.reproduction.explorer import (
-    Rendering, render, AlphaExplorer, alpha_explorer,
-)
-
 
 
 __all__ = ['reproduce_paper', 'Reproduction', 'SOURCES', 'load_data', 'DataSet',
     'recorded_trajectories', 'RecordedSet', 'database', 'ALPHA1', 'ALPHA2', 'PAPER_OPTIMUM',
     'FIG6_PARENTS', 'TABLE2_ROWS', 'check_reproduction', 'reproduction_window', 'human_likeness',
     'subject_targets', 'phase_map', 'options_table', 'options_summary', 'table2_comparison',
-    'plot_alpha_phase_map', 'plot_table2', 'alpha_explorer']
+    'plot_alpha_phase_map', 'plot_table2']

@@ -95,8 +95,7 @@ def figure_set(result) -> dict:
     """
     from cpnet_lab.learning.plots import plot_cpnet
     from cpnet_lab.planning.plots import plot_fig7, plot_joint_trajectories
-    from cpnet_lab.recordings.encoding import plot_point_profile
-    from cpnet_lab.recordings.preprocessing import plot_trajectories
+    from cpnet_lab.recordings.plots import plot_point_profile, plot_trajectories
 
     trajectories = result.trajectories
     figures = {"fig4_reaches": plot_trajectories(trajectories),
