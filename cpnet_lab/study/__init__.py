@@ -19,12 +19,14 @@ from cpnet_lab.study import folder, run, output, report
 from cpnet_lab.study.folder import (
     CONFIG_FILE, RECORDINGS_DIR, JUDGMENTS_DIR, CONFIG_KEYS, StudyConfig, read_config, list_recordings, read_judges,
 )
-from cpnet_lab.study.run import StudyResult, run_study, pool_judgments, intransitive_triples, alpha_range
+from cpnet_lab.study.run import (
+    StudyResult, run_study, process_reaches, pool_judgments, intransitive_triples, alpha_range,
+)
 from cpnet_lab.study.output import MANIFEST, RESULT_FILES, check_out
 
 __all__ = [
     "folder", "run", "output", "report",
     "CONFIG_FILE", "RECORDINGS_DIR", "JUDGMENTS_DIR", "CONFIG_KEYS", "StudyConfig", "read_config",
-    "list_recordings", "read_judges", "StudyResult", "run_study", "pool_judgments", "intransitive_triples",
-    "alpha_range", "MANIFEST", "RESULT_FILES", "check_out",
+    "list_recordings", "read_judges", "StudyResult", "run_study", "process_reaches", "pool_judgments",
+    "intransitive_triples", "alpha_range", "MANIFEST", "RESULT_FILES", "check_out",
 ]

@@ -34,7 +34,7 @@ from cpnet_lab.recordings.preprocessing import process_recording
 from cpnet_lab.study import folder as study_folder
 from cpnet_lab.study.folder import natural_key
 
-__all__ = ["StudyResult", "run_study", "pool_judgments", "intransitive_triples", "alpha_range",
+__all__ = ["StudyResult", "run_study", "process_reaches", "pool_judgments", "intransitive_triples", "alpha_range",
            "PHASE_GRID", "ERRATA"]
 
 #: The (alpha1, alpha2) grid of the phase map: 0, 0.01, ..., 1 on both axes.
@@ -275,6 +275,53 @@ def _progress(total: int, enabled: bool):
     return tqdm(total=total, disable=not enabled, desc="study", unit="step", leave=False)
 
 
+def process_reaches(folder, config=None, bar=None) -> dict:
+    """Every recording of a study folder through the §2.3 chain, with the folder's settings.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        The study folder (only ``study.toml`` and ``recordings/`` are read).
+    config : cpnet_lab.study.folder.StudyConfig, optional
+        Its settings; default read from ``study.toml``.
+    bar : tqdm progress bar, optional
+        Advanced by one per recording.
+
+    Returns
+    -------
+    dict of str to ProcessedReach
+        By reach name, in natural order (T1, T2, ..., T10); ``reach.segment.describe()`` says
+        which span each took.
+
+    Raises
+    ------
+    InputError
+        A bad folder or ``study.toml``.
+    RecordingError
+        A recording that fails the chain; the message names the file.
+
+    Examples
+    --------
+    >>> from cpnet_lab import paths
+    >>> reaches = process_reaches(paths.project_root() / "examples" / "study")
+    >>> list(reaches)[-2:], reaches["vicon_trial"].segment.rule
+    (['T10', 'vicon_trial'], 'first')
+    """
+    folder = Path(folder)
+    config = study_folder.read_config(folder) if config is None else config
+    reaches = {}
+    for name, path in study_folder.list_recordings(folder).items():
+        if bar is not None:
+            bar.set_postfix_str(path.name)
+        try:
+            reaches[name] = process_recording(path, **study_folder.reader_options(path, config))
+        except RecordingError as exc:
+            raise RecordingError(f"{exc}" if str(path) in str(exc) else f"{path}: {exc}") from exc
+        if bar is not None:
+            bar.update()
+    return reaches
+
+
 def run_study(folder, out=None, alpha1=None, alpha2=None, judge: str | None = None,
               progress: bool = True, figures: bool = True) -> StudyResult:
     """Run the paper's study on a study folder and write every result to ``out``.
@@ -336,16 +383,8 @@ def run_study(folder, out=None, alpha1=None, alpha2=None, judge: str | None = No
     judges = study_folder.read_judges(folder, files, judge)
     bar = _progress(len(files) + 4, progress)
     try:
-        reaches, rows = {}, []
-        for name, path in files.items():
-            bar.set_postfix_str(path.name)
-            try:
-                reach = process_recording(path, **study_folder.reader_options(path, config))
-            except RecordingError as exc:
-                raise RecordingError(f"{exc}" if str(path) in str(exc) else f"{path}: {exc}") from exc
-            reaches[name] = reach
-            rows.append(_reach_row(name, path, reach, DEFAULT_MARGIN))
-            bar.update()
+        reaches = process_reaches(folder, config, bar=bar)
+        rows = [_reach_row(name, files[name], reach, DEFAULT_MARGIN) for name, reach in reaches.items()]
         result = _learn_and_plan(folder, config, reaches, rows, judges, alpha1, alpha2, bar)
         result.out = out
         result.files = output.write_study(result, out, bar, figures=figures)
