@@ -10,8 +10,15 @@ matplotlib.use("Agg")
 
 import signal  # noqa: E402
 
+from hypothesis import settings  # noqa: E402
+
 import matplotlib.pyplot as plt  # noqa: E402
 import pytest  # noqa: E402
+
+# Property tests draw the same examples on every run and every machine (derandomized, no example
+# database): a run's time and its verdict do not depend on what an earlier run found.
+settings.register_profile("cpnet_lab", derandomize=True, database=None)
+settings.load_profile("cpnet_lab")
 
 #: Seconds a bad-input case may take before it counts as a hang.
 CASE_LIMIT_S = 20
