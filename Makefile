@@ -51,7 +51,7 @@ NOTEBOOKS := $(sort $(wildcard notebooks/[0-9][0-9]_*.ipynb))
 export PYTHONHASHSEED := 0
 # The non-interactive backend only where nothing is looked at; `make lab` kernels get the
 # inline backend, so figures show in JupyterLab.
-unit test-full notebooks reproduce figures bench raw-data study: export MPLBACKEND := Agg
+test unit test-full notebooks reproduce figures bench raw-data study: export MPLBACKEND := Agg
 INLINE_BACKEND := module://matplotlib_inline.backend_inline
 CHROMIUM ?= /usr/bin/chromium
 
@@ -88,7 +88,13 @@ lock:
 	"$(PYTHON_EXE)" .ci/lock.py --pip "$(PIP_VERSION)" --out environment.txt \
 	    $(foreach p,$(LOCK_PYTHONS),"$(or $(call resolve_python,$(p),follow-pyenv),$(p))")
 
-test: unit notebooks browser-notice
+# make test: the unit tests, the doctests and every notebook (nbmake) in one pytest run on $(JOBS)
+# workers, so the long notebooks and the unit tests share the cores; `make unit` and `make notebooks`
+# run either part alone.
+test: $(STAMP)
+	$(BIN)/python -m pytest tests cpnet_lab $(NOTEBOOKS) --nbmake --nbmake-timeout=1200 $(XDIST) \
+	    -m "not slow" $(UNIT_ARGS)
+	@$(MAKE) -s --no-print-directory browser-notice
 
 # Both cores by default (pytest-xdist); JOBS=1 runs in one process (e.g. to debug), JOBS=auto uses
 # every core.  The tests marked slow run in `make test-full` (CI runs both; nothing is dropped).

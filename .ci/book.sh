@@ -7,20 +7,13 @@
 # build/browser/ (tests/browser/test_book.py).  Installs Debian's chromium when it is missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-CHROMIUM="${CHROMIUM:-/usr/bin/chromium}"
-if [ ! -x "$CHROMIUM" ]; then
-    echo "Chromium missing at $CHROMIUM: installing Debian's chromium"
-    if [ "$(id -u)" -eq 0 ]; then SUDO=; else SUDO=sudo; fi
-    $SUDO apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq chromium
-    CHROMIUM=/usr/bin/chromium
-fi
+source .ci/chromium.sh
 python="${VENV:-.venv}/bin/python"
 start=$SECONDS
 make book
 echo "make book finished in $((SECONDS - start)) s"
 "$python" -m cpnet_lab.book check
-"$python" -m pytest tests/test_book_builder.py -q -p no:cacheprovider
+"$python" -m pytest tests/support/test_book_builder.py -q -p no:cacheprovider
 mkdir -p build/browser
 env -u MPLBACKEND CPNET_LAB_BROWSER=1 CPNET_LAB_CHROMIUM="$CHROMIUM" \
     "$python" -m pytest tests/browser/test_book.py -p no:cacheprovider -v

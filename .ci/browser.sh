@@ -4,13 +4,6 @@
 # no browser is downloaded), then runs `make browser-test` in the environment .ci/run set up.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-CHROMIUM="${CHROMIUM:-/usr/bin/chromium}"
-if [ ! -x "$CHROMIUM" ]; then
-    echo "Chromium missing at $CHROMIUM: installing Debian's chromium"
-    if [ "$(id -u)" -eq 0 ]; then SUDO=; else SUDO=sudo; fi
-    $SUDO apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq chromium
-    CHROMIUM=/usr/bin/chromium
-fi
+source .ci/chromium.sh
 echo "Browser tests with $("$CHROMIUM" --version 2>/dev/null || echo "$CHROMIUM")"
 make browser-test CHROMIUM="$CHROMIUM"

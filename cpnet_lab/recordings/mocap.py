@@ -231,6 +231,47 @@ def header_units(declared, units, source) -> str:
     return name
 
 
+def number_cell(cell: str, line_no: int, column: str, source) -> float:
+    """One coordinate cell of a text motion-capture export: a float, NaN for an empty or ``nan`` cell.
+
+    Parameters
+    ----------
+    cell : str
+        The cell's text (surrounding white space ignored).
+    line_no : int
+        Its line in the file (1-based), for the message.
+    column : str
+        Its column (marker and axis), for the message.
+    source : str
+        The file, for the message.
+
+    Returns
+    -------
+    float
+        The value; NaN marks an unseen frame.
+
+    Raises
+    ------
+    RecordingError
+        Not a number, or infinite (the message names the file, line and column).
+
+    Examples
+    --------
+    >>> number_cell(" 12.5", 7, "WRIST X", "trial.trc"), number_cell("", 7, "WRIST Y", "trial.trc")
+    (12.5, nan)
+    """
+    cell = cell.strip()
+    if cell == "" or cell.lower() == "nan":
+        return np.nan
+    try:
+        value = float(cell)
+    except ValueError:
+        raise RecordingError(f"{source}: line {line_no}: {column} = {shown(cell)} is not a number") from None
+    if np.isinf(value):
+        raise RecordingError(f"{source}: line {line_no}: {column} = {shown(cell)} is not finite")
+    return value
+
+
 def lab_frame(times_s, positions, valid, source, units, up=DEFAULT_UP, forward=DEFAULT_FORWARD):
     """Finish a lab reader: lab positions in file units → the tidy frame in the paper's Kinect frame.
 

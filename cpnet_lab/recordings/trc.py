@@ -24,7 +24,7 @@ import pandas as pd
 
 from cpnet_lab.errors import InputError, RecordingError
 from cpnet_lab.recordings.mocap import (DEFAULT_FORWARD, DEFAULT_UP, choose_marker, header_units, kinect_from_lab,
-                                        lab_frame, lab_markers, output_path)
+                                        lab_frame, lab_markers, number_cell, output_path)
 from cpnet_lab.recordings.tidy import LENGTH_UNITS, read_text, shown
 
 __all__ = ["TRC_HEADER_KEYS", "looks_like_trc", "read_trc", "write_trc"]
@@ -66,18 +66,6 @@ def _count(header: dict, key: str, source) -> int:
     if not np.isfinite(value) or value < 0 or value != int(value):
         raise RecordingError(f"{source}: TRC header {key} = {shown(text)} is not a count")
     return int(value)
-
-
-def _number(cell: str, line_no: int, column: str, source) -> float:
-    if cell == "" or cell.lower() == "nan":
-        return np.nan
-    try:
-        value = float(cell)
-    except ValueError:
-        raise RecordingError(f"{source}: line {line_no}: {column} = {shown(cell)} is not a number") from None
-    if np.isinf(value):
-        raise RecordingError(f"{source}: line {line_no}: {column} = {shown(cell)} is not finite")
-    return value
 
 
 def read_trc(path, marker: str | None = None, up: str = DEFAULT_UP, forward: str = DEFAULT_FORWARD,
@@ -168,10 +156,10 @@ def read_trc(path, marker: str | None = None, up: str = DEFAULT_UP, forward: str
             raise RecordingError(f"{source}: truncated: the last row (line {line_no}) stops after "
                                  f"{len(cells)} of {width} cells")
         cells += [""] * (width - len(cells))
-        times[k] = _number(cells[1], line_no, "Time", source)
+        times[k] = number_cell(cells[1], line_no, "Time", source)
         if np.isnan(times[k]):
             raise RecordingError(f"{source}: line {line_no}: the Time cell is empty")
-        positions[k] = [_number(cells[2 + 3 * index + j], line_no, f"{labels[index]} {'XYZ'[j]}", source)
+        positions[k] = [number_cell(cells[2 + 3 * index + j], line_no, f"{labels[index]} {'XYZ'[j]}", source)
                         for j in range(3)]
     seen = np.isfinite(positions)
     partial = seen.any(axis=1) & ~seen.all(axis=1)

@@ -25,7 +25,7 @@ import pandas as pd
 
 from cpnet_lab.errors import RecordingError
 from cpnet_lab.recordings.mocap import (DEFAULT_FORWARD, DEFAULT_UP, choose_marker, header_units, kinect_from_lab,
-                                        lab_frame)
+                                        lab_frame, number_cell)
 from cpnet_lab.recordings.tidy import read_text, shown
 
 __all__ = ["VICON_SECTIONS", "looks_like_vicon_csv", "read_vicon_csv"]
@@ -51,19 +51,6 @@ def looks_like_vicon_csv(first_line: str) -> bool:
     (True, False)
     """
     return first_line.lstrip("\ufeff").split(",", 1)[0].strip() in VICON_SECTIONS
-
-
-def _number(cell: str, line_no: int, column: str, source) -> float:
-    cell = cell.strip()
-    if cell == "" or cell.lower() == "nan":
-        return np.nan
-    try:
-        value = float(cell)
-    except ValueError:
-        raise RecordingError(f"{source}: line {line_no}: {column} = {shown(cell)} is not a number") from None
-    if np.isinf(value):
-        raise RecordingError(f"{source}: line {line_no}: {column} = {shown(cell)} is not finite")
-    return value
 
 
 def read_vicon_csv(path, marker: str | None = None, up: str = DEFAULT_UP, forward: str = DEFAULT_FORWARD,
@@ -119,7 +106,7 @@ def read_vicon_csv(path, marker: str | None = None, up: str = DEFAULT_UP, forwar
         raise RecordingError(f"{source}: truncated: the Trajectories section needs 4 header rows after its "
                              f"title (line {top + 1})")
     rate_cells = [cell for cell in table[top + 1] if cell.strip()]
-    rate = _number(rate_cells[0], top + 2, "frame rate", source) if len(rate_cells) == 1 else np.nan
+    rate = number_cell(rate_cells[0], top + 2, "frame rate", source) if len(rate_cells) == 1 else np.nan
     if not np.isfinite(rate) or rate <= 0:
         raise RecordingError(f"{source}: line {top + 2}: the frame rate must be one positive number, got "
                              f"{shown(table[top + 1][:3])}")
@@ -153,10 +140,10 @@ def read_vicon_csv(path, marker: str | None = None, up: str = DEFAULT_UP, forwar
                 raise RecordingError(f"{source}: truncated: the last row (line {k + 1}) stops after "
                                      f"{len(row)} cells")
             row = row + [""] * (column + 3 - len(row))
-        frames[i] = _number(row[0], k + 1, "Frame", source)
+        frames[i] = number_cell(row[0], k + 1, "Frame", source)
         if not np.isfinite(frames[i]) or frames[i] != int(frames[i]):
             raise RecordingError(f"{source}: line {k + 1}: Frame = {shown(row[0])} is not a frame number")
-        positions[i] = [_number(row[column + j], k + 1, f"{label} {'XYZ'[j]}", source) for j in range(3)]
+        positions[i] = [number_cell(row[column + j], k + 1, f"{label} {'XYZ'[j]}", source) for j in range(3)]
     if k == len(table) - 1 and not ends_cleanly and len(table[k]) < len(names):
         raise RecordingError(f"{source}: truncated: the last row (line {k + 1}) stops after "
                              f"{len(table[k])} of {len(names)} cells")

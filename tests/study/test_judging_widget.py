@@ -108,19 +108,20 @@ def test_the_end_shows_run_study_of_the_judge(study, tmp_path):
 
     folder = tmp_path / "s"
     shutil.copytree(study / "recordings", folder / "recordings")
-    widget = judging_widget(folder, "anna", min_view_s=0, autoplay=False)
+    quick = {"figures": False}                    # the figures of run_study are tested in test_study.py
+    widget = judging_widget(folder, "anna", min_view_s=0, autoplay=False, study_options=quick)
     order = {f"T{k}": k for k in range(1, 11)}
     while widget.judgments.next_trial is not None:
         trial = widget.judgments.next_trial
         widget.choose("left" if order[trial.left] < order[trial.right] else "right")
     assert "45 / 45" in widget.progress.value and widget.stage.layout.display == "none"
     assert widget.result is not None
-    expected = run_study(folder, judge="anna", progress=False, out=tmp_path / "again")
+    expected = run_study(folder, judge="anna", progress=False, out=tmp_path / "again", figures=False)
     assert widget.result.optimum == expected.optimum
     assert widget.result.cpnet.parents == expected.cpnet.parents
     summary = widget.result_box.children[0].value
     assert expected.optimum in summary and "45 pairs judged" in summary
     assert bytes(widget.result_box.children[1].value[:4]) == PNG
-    reopened = judging_widget(folder, "anna")
+    reopened = judging_widget(folder, "anna", study_options=quick)
     assert reopened.result.optimum == expected.optimum and reopened.judgments.done
     assert len(JudgmentsFile(folder, "anna").rows) == 45
