@@ -32,7 +32,7 @@ from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import InputError, RecordingError
 from cpnet_lab.recordings.azure import arm_frames
 from cpnet_lab.recordings.readers import read_recording
-from cpnet_lab.recordings.segmentation import (ReachSegment, check_gaps, drop_untracked, relative_to_rest,
+from cpnet_lab.recordings.segmentation import (ReachSegment, check_gaps, drop_untracked, relative_to_rest, xyz,
                                                rest_pose, segment_reach)
 
 __all__ = [
@@ -141,7 +141,7 @@ def process_frame(recording: pd.DataFrame, *, filter: str = "mean", radius: int 
                              f"({segment.start_time:.3f}–{segment.end_time:.3f} s); at least {n_points} "
                              f"are needed for {n_points} points")
     check_gaps(tracked, segment, max_gap_s)
-    camera = tracked[["x", "y", "z"]].to_numpy(float)
+    camera = xyz(tracked)
     rest = rest_pose(tracked, segment, rest_window_s) if d0 is None else d0
     relative = relative_to_rest(camera, rest)
     frames = pd.DataFrame({"t": tracked["t"].to_numpy(float), "x": relative[:, 0], "y": relative[:, 1],

@@ -57,6 +57,12 @@ def _columns(frames, needed, source) -> None:
         raise InputError(f"{source}: recording lacks column(s) {missing}")
 
 
+def xyz(frames: pd.DataFrame) -> np.ndarray:
+    """The ``x, y, z`` columns of a recording as one float array, shape (n, 3) (column by column:
+    a DataFrame column selection would build a new frame on every call of the chain)."""
+    return np.column_stack([frames[column].to_numpy(float) for column in ("x", "y", "z")])
+
+
 def drop_untracked(recording: pd.DataFrame) -> pd.DataFrame:
     """Algorithm 1: keep the tracked frames; count the skipped ones.
 
@@ -81,7 +87,7 @@ def drop_untracked(recording: pd.DataFrame) -> pd.DataFrame:
     mask = recording["tracked"].to_numpy(bool)
     if not mask.any():
         raise RecordingError(f"{source}: no tracked frames ({len(recording)} frames, none with the wrist tracked)")
-    kept = recording.loc[mask].reset_index(drop=True).copy()
+    kept = (recording if mask.all() else recording.loc[mask]).reset_index(drop=True).copy()
     kept.attrs = dict(recording.attrs)
     kept.attrs["skipped_frames"] = int((~mask).sum())
     return kept
@@ -249,7 +255,7 @@ def segment_reach(frames: pd.DataFrame, speed_threshold: float = 0.05, speed_fra
         raise InputError(f"{source}: unknown reach rule reach={reach!r}; choose one of {REACH_RULES}")
     _columns(frames, ("t", "x", "y", "z"), source)
     t = frames["t"].to_numpy(float)
-    p = frames[["x", "y", "z"]].to_numpy(float)
+    p = xyz(frames)
     speed = wrist_speed(t, p, smoothing_radius)
     peak = float(speed.max()) if speed.size else 0.0
     threshold = max(speed_threshold, speed_fraction * peak)
@@ -340,7 +346,7 @@ def rest_pose(frames: pd.DataFrame, segment: ReachSegment, rest_window_s: float 
         raise RecordingError(f"{source}: only {int(window.sum())} tracked frames of rest before the reach "
                              f"starts at t = {segment.start_time:.3f} s; cannot measure D0 — record a "
                              "rest before the motion or pass d0 explicitly")
-    return np.median(frames.loc[window, ["x", "y", "z"]].to_numpy(float), axis=0)
+    return np.median(xyz(frames)[window], axis=0)
 
 
 def relative_to_rest(positions, d0) -> np.ndarray:
