@@ -25,18 +25,19 @@ from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import RecordingError
 from cpnet_lab.recordings import encoding, preprocessing
 
-__all__ = ["FILTERS", "RADII", "SPEED_THRESHOLDS", "FILTER_GRID", "FULL_GRID", "MIN_MARGIN", "ROBUST_ACCEPTANCE", "margin_under",
+__all__ = ["GRID_FILTERS", "RADII", "SPEED_THRESHOLDS", "FILTER_GRID", "FULL_GRID", "MIN_MARGIN", "ROBUST_ACCEPTANCE", "margin_under",
            "accepted", "grid_report", "robustness_summary", "ERRATA"]
 
-FILTERS = ("mean", "median")
+#: The filters of the robustness grid (the chain also knows "none", which the grid leaves out).
+GRID_FILTERS = ("mean", "median")
 RADII = (2, 3, 4, 5)
 #: The chain's default speed threshold (0.05 m/s) and ± 20 %.
 SPEED_THRESHOLDS = (0.04, 0.05, 0.06)
 #: Both filters, radius 2–5, default segmentation.
-FILTER_GRID = tuple({"filter": f, "radius": r} for f, r in itertools.product(FILTERS, RADII))
+FILTER_GRID = tuple({"filter": f, "radius": r} for f, r in itertools.product(GRID_FILTERS, RADII))
 #: FILTER_GRID x the three speed thresholds.
 FULL_GRID = tuple({"filter": f, "radius": r, "speed_threshold": s}
-                  for f, r, s in itertools.product(FILTERS, RADII, SPEED_THRESHOLDS))
+                  for f, r, s in itertools.product(GRID_FILTERS, RADII, SPEED_THRESHOLDS))
 #: Smallest bit margin make_raw_data.py asks for under FULL_GRID, m.
 MIN_MARGIN = 0.005
 #: Keyword arguments of simulate_reach for the committed recordings: every FULL_GRID setting keeps
