@@ -17,7 +17,8 @@ import pytest
 from lab_page import SHOTS, error_outputs, open_notebook, run_all, shutdown_kernel
 
 from cpnet_lab.learning import EvidenceCounts
-from cpnet_lab.reproduction import dataset, plots
+from cpnet_lab.reproduction import dataset
+from cpnet_lab.reproduction import explorer_plots as plots
 
 NOTEBOOK = "build/explorer_check.ipynb"
 PANEL = ".jp-NotebookPanel:not(.lm-mod-hidden) .cpnet-alpha-explorer"
