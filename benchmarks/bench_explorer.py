@@ -192,7 +192,8 @@ def _update_summary(text: str):
 
 def main():
     from cpnet_lab.learning import EvidenceCounts
-    from cpnet_lab.reproduction import dataset, plots
+    from cpnet_lab.reproduction import dataset
+    from cpnet_lab.reproduction import explorer_plots as plots
 
     counts = EvidenceCounts(dataset.database())
     first_pass, second_pass = targets(counts, dataset.ALPHA1, dataset.ALPHA2)

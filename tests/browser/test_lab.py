@@ -142,7 +142,8 @@ def _wait_change(box, before_src, seconds=30):
 
 def test_explorer_renders_and_follows_alpha2(pages):
     from cpnet_lab.learning import EvidenceCounts
-    from cpnet_lab.reproduction import dataset, plots
+    from cpnet_lab.reproduction import dataset
+    from cpnet_lab.reproduction import explorer_plots as plots
 
     page = _page(pages, "04_cpnet_structure_learning.ipynb")
     box = _explorer(page)
