@@ -110,7 +110,17 @@ def _answer(page, schedule, shipped, count: int, how: str) -> str:
     return side
 
 
-def test_judging_in_the_browser_survives_a_killed_kernel(lab, browser_context, tmp_path):
+@pytest.fixture
+def judging_copy(lab):
+    """The test's copy of notebook 10 in the served checkout, removed afterwards so that the
+    checkout's git status stays clean for the browser tests that follow."""
+    path = lab[2] / "notebooks" / COPY
+    yield path
+    path.unlink(missing_ok=True)
+    (path.parent / ".ipynb_checkpoints" / f"{path.stem}-checkpoint.ipynb").unlink(missing_ok=True)
+
+
+def test_judging_in_the_browser_survives_a_killed_kernel(lab, browser_context, tmp_path, judging_copy):
     base, token, checkout = lab
     folder = _fresh_study(tmp_path)
     _notebook_on(checkout, folder)
