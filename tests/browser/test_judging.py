@@ -21,6 +21,8 @@ import time
 import urllib.request
 from pathlib import Path
 
+import pytest
+
 from lab_page import SHOTS, error_outputs, open_notebook, run_all, shutdown_kernel, wait_idle
 
 from cpnet_lab import paths
