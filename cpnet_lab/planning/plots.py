@@ -241,25 +241,39 @@ def plot_tracking_error(runs: Sequence[Replay], fig=None, floor: float = TRACKIN
     return fig
 
 
-def replay_animation(runs: Sequence[Replay], frames: int = 60, fig=None):
+#: Resolution, dots per inch, at which :func:`replay_animation` renders its frames (the GIF's and the player's).
+ANIMATION_DPI = 80
+
+
+def replay_animation(runs: Sequence[Replay], frames: int = 60, fig=None, dpi: int = ANIMATION_DPI):
     """3-D animation of replays side by side: stick arm, commanded path, traced path.
+
+    Each frame is drawn once, here, to pixels at ``dpi``; the animation returned
+    plays those pixels, so writing it as a GIF (:func:`cpnet_lab.figures.save_animation`)
+    and as an inline player (:func:`animation_html`) costs no further 3-D drawing.
 
     Parameters
     ----------
     runs : sequence of Replay
     frames : int, optional
         Frames, sampled evenly over the reach.
+    fig : matplotlib.figure.Figure, optional
+        Figure to draw the 3-D scene in (left at its last frame).
+    dpi : int, optional
+        Resolution of the frames, dots per inch.
 
     Returns
     -------
     matplotlib.animation.FuncAnimation
+        Over a figure of exactly the frames' size in pixels, at ``dpi``.
     """
     import matplotlib.pyplot as plt
-    from matplotlib.animation import FuncAnimation
 
     runs = list(runs)
     if not runs or not isinstance(frames, (int, np.integer)) or frames < 2:
         raise PlanningError("replay_animation needs at least one replay and frames >= 2")
+    if isinstance(dpi, bool) or not isinstance(dpi, (int, np.integer)) or not 10 <= dpi <= 600:
+        raise PlanningError(f"replay_animation: dpi must be an integer from 10 to 600, got {dpi!r}")
     fig = fig or plt.figure(figsize=(4.5 * len(runs), 4.5))
     artists = []
     for col, run in enumerate(runs):
@@ -285,16 +299,50 @@ def replay_animation(runs: Sequence[Replay], frames: int = 60, fig=None):
     index = np.linspace(0, len(runs[0].t) - 1, int(frames)).round().astype(int)
 
     def update(frame):
-        out = []
         for run, joints, arm, trace in artists:
             k = min(index[frame], len(run.t) - 1)
             arm.set_data_3d(joints[k, :, 0], joints[k, :, 1], joints[k, :, 2])
             tip = joints[: k + 1, -1]
             trace.set_data_3d(tip[:, 0], tip[:, 1], tip[:, 2])
-            out += [arm, trace]
-        return out
 
-    return FuncAnimation(fig, update, frames=len(index), interval=50, blit=False)
+    return _film(fig, update, len(index), int(dpi))
+
+
+def _film(fig, update, n_frames: int, dpi: int):
+    """Draw ``update(0..n_frames-1)`` of ``fig`` to RGBA pixels once; an animation replaying them.
+
+    The pixels are those :class:`matplotlib.animation.PillowWriter` grabs at ``dpi``
+    (same rcParams as :func:`cpnet_lab.figures.save_animation`), so the GIF is unchanged.
+    """
+    import io
+
+    import matplotlib
+    from matplotlib.animation import FuncAnimation
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from cpnet_lab.figures import style
+
+    pixels = []
+    with matplotlib.rc_context({**style(), "savefig.bbox": None}):
+        for frame in range(n_frames):
+            update(frame)
+            buffer = io.BytesIO()
+            fig.savefig(buffer, format="rgba", dpi=dpi)
+            pixels.append(buffer.getvalue())
+    width, height = (int(size * dpi + 1e-8) for size in fig.get_size_inches())    # as the movie writers
+    rgba = np.frombuffer(b"".join(pixels), dtype=np.uint8).reshape(n_frames, height, width, 4)
+    film = Figure(figsize=(width / dpi, height / dpi), dpi=dpi)
+    FigureCanvasAgg(film)
+    shown = film.figimage(rgba[0], xo=0, yo=0, origin="upper", resize=False)
+
+    def show(frame):
+        shown.set_data(rgba[frame])
+        return [shown]
+
+    animation = FuncAnimation(film, show, frames=n_frames, interval=50, blit=False)
+    animation.frames_rgba = rgba      # (n_frames, height, width, 4) uint8
+    return animation
 
 
 def animation_html(animation, fps: int = 16):
@@ -314,4 +362,8 @@ def animation_html(animation, fps: int = 16):
         raise PlanningError(f"animation_html needs a matplotlib Animation, got {type(animation).__name__}")
     if isinstance(fps, bool) or not isinstance(fps, (int, np.integer)) or fps < 1:
         raise PlanningError(f"fps must be a positive integer, got {fps!r}")
-    return HTML(f'<div class="cpnet-replay-animation">{animation.to_jshtml(fps=int(fps))}</div>')
+    import matplotlib
+
+    with matplotlib.rc_context({"savefig.dpi": "figure", "savefig.bbox": None}):   # frames at the figure's pixels
+        player = animation.to_jshtml(fps=int(fps))
+    return HTML(f'<div class="cpnet-replay-animation">{player}</div>')
