@@ -448,9 +448,9 @@ class TableNet:
             For non-binary domains, unknown names or contradictory rows.
         """
         if isinstance(net, TableNet):
-            spec = net.to_dict() if variables is not None else None
-            if spec is None:
+            if variables is None or tuple(variables) == net.variables:
                 return net
+            spec = net.to_dict()
         elif isinstance(net, dict):
             spec = net
         elif hasattr(net, "to_dict"):

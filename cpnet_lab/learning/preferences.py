@@ -139,6 +139,26 @@ def _numeric_values(outcome, where: str) -> np.ndarray:
     return array
 
 
+def _plain_rows(better, worse, attributes):
+    """Read-only int8 rows of two ``(m, n)`` integer arrays of 0/1 values, n the attributes; else None.
+
+    The rows are what :func:`as_outcome` makes of each; any other input (or a bad value)
+    returns None, so it is read row by row and the first bad outcome named.
+    """
+    if attributes is None or not all(isinstance(a, np.ndarray) for a in (better, worse)):
+        return None
+    if any(a.ndim != 2 or a.dtype.kind not in "iu" or a.shape[1] != len(attributes) for a in (better, worse)):
+        return None
+    if not (((better == 0) | (better == 1)).all() and ((worse == 0) | (worse == 1)).all()):
+        return None
+    rows = []
+    for array in (better, worse):
+        matrix = array.astype(np.int8)
+        matrix.setflags(write=False)
+        rows.append(list(matrix))          # read-only row views
+    return tuple(rows)
+
+
 def _as_list(items, where: str, what: str) -> list:
     """``items`` as a list; PreferenceError naming ``where`` for None, a string or a non-iterable."""
     if items is None or isinstance(items, (str, bytes)) or isinstance(items, Mapping):
@@ -233,6 +253,7 @@ class PreferenceDatabase:
                  duplicates: str = "error", contradictions: str = "error"):
         _check_policy("duplicates", duplicates)
         _check_policy("contradictions", contradictions)
+        plain = _plain_rows(better, worse, attributes)      # 0/1 integer matrices: checked at once
         better = _as_list(better, "PreferenceDatabase", "better")
         worse = _as_list(worse, "PreferenceDatabase", "worse")
         if len(better) != len(worse):
@@ -248,8 +269,11 @@ class PreferenceDatabase:
         if len(set(attributes)) != len(attributes):
             raise PreferenceError(f"attribute names are not unique: {list(attributes)}")
         n = len(attributes)
-        b_rows = [as_outcome(o, n, f"better[{i}]", attributes) for i, o in enumerate(better)]
-        w_rows = [as_outcome(o, n, f"worse[{i}]", attributes) for i, o in enumerate(worse)]
+        if plain is not None:
+            b_rows, w_rows = plain
+        else:
+            b_rows = [as_outcome(o, n, f"better[{i}]", attributes) for i, o in enumerate(better)]
+            w_rows = [as_outcome(o, n, f"worse[{i}]", attributes) for i, o in enumerate(worse)]
         if labels is not None:
             labels = [tuple(map(str, pair)) for pair in labels]
             if len(labels) != len(b_rows) or any(len(p) != 2 for p in labels):

@@ -93,9 +93,10 @@ def learning_curve(sizes, n_nets: int = 20, n_variables: int = 9, max_parents: i
         for size in sizes:
             train = sample_comparisons(planted, design, size, seed=rng, weights=weights)
             train = flip_comparisons(train, noise, seed=rng)
+            database = to_preference_database(train)
             for name in learners:
                 start = time.perf_counter()
-                learned = fit_learner(name, to_preference_database(train), **learner_options.get(name, {})).cpnet_
+                learned = fit_learner(name, database, **learner_options.get(name, {})).cpnet_
                 seconds = time.perf_counter() - start
                 metrics = evaluate(planted, learned, test)
                 rows.append({"learner": name, "design": design, "noise": noise, "size": size,
