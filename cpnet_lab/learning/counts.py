@@ -22,8 +22,8 @@ from cpnet_lab.learning.options import _READINGS, LearningOptions, resolve_optio
 from cpnet_lab.learning.preferences import PreferenceDatabase
 from cpnet_lab.learning.structure import Structure, draw_edges, structure_label, parents_of
 
-__all__ = ["EvidenceCounts", "learn_structure", "counts_for", "options_and_counts", "alpha_phase_map",
-           "alpha_phase_map_loop"]
+__all__ = ["EvidenceCounts", "learn_structure", "learned_edges", "counts_for", "options_and_counts",
+           "alpha_phase_map", "alpha_phase_map_loop"]
 
 
 def _bitsets(mask: np.ndarray) -> np.ndarray:
@@ -213,6 +213,52 @@ def learn_structure(source, alpha1, alpha2, options: LearningOptions | None = No
     return Structure(counts.attributes, alpha1, alpha2, edge, to_floats(g3_exact), counts.evidence,
                      comparable, counts.conditional, factor, counts.g1, candidates, edges,
                      dropped, opts, g3_exact)
+
+
+def learned_edges(counts: EvidenceCounts, alpha1, alpha2, options: LearningOptions | None = None,
+                  memo: dict | None = None) -> list:
+    """The edges :func:`learn_structure` draws at (alpha1, alpha2), computing only those.
+
+    Parameters
+    ----------
+    counts : EvidenceCounts
+    alpha1, alpha2 : number or fractions.Fraction
+        Thresholds, read as by :func:`learn_structure`.
+    options : LearningOptions, optional
+    memo : dict, optional
+        Edges already drawn for these ``counts`` and ``options``, keyed by the
+        dependencies that passed the edge threshold (and their g3 ranks); filled
+        here, so a scan over many thresholds draws each distinct candidate set once.
+
+    Returns
+    -------
+    list of (parent, child)
+        ``learn_structure(counts, alpha1, alpha2, options).edges``.
+
+    Examples
+    --------
+    >>> db = PreferenceDatabase.from_ranking(["100", "110", "011", "000", "101"])
+    >>> memo = {}
+    >>> learned_edges(EvidenceCounts(db), 0.5, 0.6, memo=memo)
+    [('P3', 'P1'), ('P2', 'P3')]
+    >>> learned_edges(EvidenceCounts(db), 0.5, 0.6, memo=memo) == learn_structure(db, 0.5, 0.6).edges
+    True
+    """
+    opts, counts = options_and_counts(counts, options, {})
+    alpha1 = exact_threshold("alpha1", alpha1)
+    alpha2 = exact_threshold("alpha2", alpha2)
+    scale, strict = counts.scale, opts.strict
+    g3 = _g3_ranks(_g2_ranks(counts, scale.level(alpha2, strict)), scale.passes("evidence", alpha1, strict))
+    _, edge_level = _edge_level(counts, opts, alpha2)
+    m, c = np.nonzero(g3 >= max(edge_level, 0))
+    key = tuple(zip(m.tolist(), c.tolist(), g3[m, c].tolist()))
+    if memo is not None and key in memo:
+        return list(memo[key])
+    passed = {(mi, ci): scale.value(r) for mi, ci, r in key}
+    edges = draw_edges(passed, opts, counts.attributes)[1]
+    if memo is not None:
+        memo[key] = list(edges)
+    return edges
 
 
 def _grid(source, alpha1_grid, alpha2_grid, options, overrides):

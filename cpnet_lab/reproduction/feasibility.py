@@ -38,12 +38,15 @@ import numpy as np
 from cpnet_lab.errors import InputError, LearningError
 from cpnet_lab.learning import (
     EvidenceCounts, Learned, LearningOptions, PreferenceDatabase, as_outcome, learn, learn_cpt,
-    learn_structure, optimal_sweep, outcome_string,
+    optimal_sweep, outcome_string,
 )
+from cpnet_lab.learning.counts import learned_edges
+from cpnet_lab.learning.exact import exact_threshold
 from cpnet_lab.reproduction.published import FIG6_PARENTS, PAPER_OPTIMUM, TABLE2_ROWS, orders_hold
 
 __all__ = ["Check", "check_reproduction", "check_learned", "Window", "reproduction_window",
-           "as_database", "breakpoints", "Distance", "reproduction_distance", "structure_window", "table2_holds"]
+           "as_database", "breakpoints", "Distance", "reproduction_distance", "structure_window", "table2_holds",
+           "learner_windows"]
 
 
 @dataclass
@@ -274,12 +277,15 @@ def _scan(counts: EvidenceCounts, opts: LearningOptions, mismatches: list | None
     rectangles, cells, fewest = [], 0, len(want) + counts.db.n_attributes ** 2
     a1_edges = a1_cuts + [Fraction(1)]
     a2_edges = a2_cuts + [Fraction(1)]
+    # each cell is learned at its centre, read as learn_structure reads a float threshold
+    a2_centres = [exact_threshold("alpha2", float((lo2 + hi2) / 2)) for lo2, hi2 in zip(a2_edges, a2_edges[1:])]
+    drawn: dict = {}
     for lo1, hi1 in zip(a1_edges, a1_edges[1:]):
         run = None
-        for lo2, hi2 in zip(a2_edges, a2_edges[1:]):
+        alpha1 = exact_threshold("alpha1", float((lo1 + hi1) / 2))
+        for (lo2, hi2), alpha2 in zip(zip(a2_edges, a2_edges[1:]), a2_centres):
             cells += 1
-            structure = learn_structure(counts, float((lo1 + hi1) / 2), float((lo2 + hi2) / 2), opts)
-            mismatch = len(_edges(structure.parents) ^ want)
+            mismatch = len(set(learned_edges(counts, alpha1, alpha2, opts, drawn)) ^ want)
             fewest = min(fewest, mismatch)
             if mismatches is not None:
                 mismatches.append((lo1, hi1, lo2, hi2, mismatch))
@@ -366,6 +372,41 @@ def structure_window(source, options: LearningOptions | None = None, **overrides
 def table2_holds(source, options: LearningOptions | None = None, **overrides) -> bool:
     """Whether Alg. 3 on Fig. 6's parents gives Table 2's printed rows and the optimum (no thresholds)."""
     return _alpha_free_problems(as_database(source), _options_of(options, overrides), orders=False) == 0
+
+
+def learner_windows(source, options: LearningOptions | None = None, **overrides) -> tuple[Window, Window, bool]:
+    """What the learner gives over all (alpha1, alpha2), from one scan of the cells.
+
+    Parameters
+    ----------
+    source : sequence of outcomes, PreferenceDatabase or EvidenceCounts
+    options, **overrides
+        Learner options.
+
+    Returns
+    -------
+    reproduction : Window
+        ``reproduction_window(source, options, orders=False)``.
+    structure : Window
+        ``structure_window(source, options)``.
+    table2 : bool
+        ``table2_holds(source, options)``.
+
+    Examples
+    --------
+    >>> ranking = ["000001111", "111111111", "000000111"]
+    >>> found = learner_windows(ranking)
+    >>> found[0] == reproduction_window(ranking, orders=False), found[1] == structure_window(ranking)
+    (True, True)
+    """
+    db = as_database(source)
+    counts = source if isinstance(source, EvidenceCounts) else EvidenceCounts(db)
+    opts = _options_of(options, overrides)
+    mismatches: list = []
+    rectangles, cells, fewest = _scan(counts, opts, mismatches)
+    other = _alpha_free_problems(db, opts, orders=False)
+    return (Window(rectangles if other == 0 else [], cells, fewest),
+            Window(rectangles, cells, fewest, mismatches), other == 0)
 
 
 def reproduction_window(source, options: LearningOptions | None = None, orders: bool = True,

@@ -145,8 +145,8 @@ def robustness_study(n_subjects: int = 1000, seed: int = 0, grid_step: float = 0
     import pandas as pd
 
     from cpnet_lab.reproduction import (ALPHA1, ALPHA2, SUBJECT, Subject, human_likeness, orders_hold,
-                                        recorded_trajectories, reproduction_window)
-    from cpnet_lab.reproduction.feasibility import structure_window, table2_holds
+                                        recorded_trajectories)
+    from cpnet_lab.reproduction.feasibility import learner_windows
 
     if isinstance(n_subjects, bool) or not isinstance(n_subjects, (int, np.integer)) or \
             not 1 <= n_subjects <= MAX_SUBJECTS:
@@ -177,16 +177,14 @@ def robustness_study(n_subjects: int = 1000, seed: int = 0, grid_step: float = 0
         worse = np.where(first[s], j, i)
         db = PreferenceDatabase([codes[b] for b in better], [codes[w] for w in worse])
         orders_ok += not orders_hold(db)
-        evidence = EvidenceCounts(db)
-        window = reproduction_window(evidence, orders=False)
+        window, structure, table2 = learner_windows(EvidenceCounts(db))
         areas[s] = window.area
         _add(counts, grid, window)
-        structure = structure_window(evidence)
         mismatches[s] = structure.fewest_edge_mismatches
         for a1_low, a1_high, a2_low, a2_high, value in structure.cell_mismatches:
             mismatch_sum[np.ix_(_within(grid, a1_low, a1_high), _within(grid, a2_low, a2_high))] += value
         _add(structure_counts, grid, structure)
-        table2_ok += table2_holds(db)
+        table2_ok += table2
         for k, tolerance in enumerate(tolerances):
             hits[k] += _consistency_hits(db, tolerance)
     consistency = pd.DataFrame(hits / n_subjects, columns=["Fig. 6", "Table 2", "optimum"],
