@@ -478,3 +478,21 @@ def test_fast_path_equals_the_loop_oracle_on_random_databases(case):
     _same_structure(slow, fast)
     codes, labels = L.alpha_phase_map(db, [alpha1], [alpha2], **overrides)
     assert labels[codes[0, 0]] == fast.label()
+
+
+def test_learned_edges_with_a_shared_memo_are_learn_structures_edges():
+    from cpnet_lab.learning.counts import EvidenceCounts, learn_structure, learned_edges
+    from cpnet_lab.learning.preferences import PreferenceDatabase
+
+    rng = np.random.default_rng(5)
+    outcomes = sorted({"".join(map(str, row)) for row in rng.integers(0, 2, size=(12, 6))})
+    db = PreferenceDatabase.from_ranking(list(rng.permutation(outcomes)))
+    counts, memo = EvidenceCounts(db), {}
+    grid = [0.0, 0.15, 0.3, 0.45, 0.6, 0.75, 0.9, 1.0]
+    found = set()
+    for alpha1 in grid:
+        for alpha2 in grid:
+            edges = learned_edges(counts, alpha1, alpha2, memo=memo)
+            assert edges == learn_structure(db, alpha1, alpha2).edges
+            found.add(tuple(edges))
+    assert len(found) > 1 and len(memo) < len(grid) ** 2      # several structures, drawn once each

@@ -141,3 +141,26 @@ def test_summary_names_labelled_cycles():
     assert cyclic.cyclic_triples() == [("T1", "T2", "T3")]
     assert "e.g. T1 ≻ T2 ≻ T3 ≻ T1" in cyclic.summary()
     assert repr(cyclic).endswith("1 cyclic triple (e.g. T1 ≻ T2 ≻ T3 ≻ T1))")
+
+
+def test_integer_matrices_give_the_rows_of_row_by_row_reading():
+    rng = np.random.default_rng(3)
+    better = rng.integers(0, 2, size=(40, 5))
+    worse = 1 - better
+    worse[::7, 0] = better[::7, 0]                        # some pairs differ in fewer places
+    names = ("A", "B", "C", "D", "E")
+    fast = PreferenceDatabase(better, worse, attributes=names, duplicates="drop", contradictions="drop")
+    slow = PreferenceDatabase(list(better), list(worse), attributes=names, duplicates="drop",
+                              contradictions="drop")
+    assert fast.better.dtype == np.int8 and not fast.better.flags.writeable
+    np.testing.assert_array_equal(fast.better, slow.better)
+    np.testing.assert_array_equal(fast.worse, slow.worse)
+
+
+def test_integer_matrix_with_a_bad_value_names_it():
+    better = np.array([[0, 1, 1], [1, 2, 0]])
+    worse = np.array([[1, 0, 0], [0, 0, 1]])
+    with pytest.raises(PreferenceError, match=r"better\[1\]: value 2 of P2 is not 0 or 1"):
+        PreferenceDatabase(better, worse, attributes=("P1", "P2", "P3"))
+    with pytest.raises(PreferenceError, match="compared with itself"):
+        PreferenceDatabase(better[:1], better[:1], attributes=("P1", "P2", "P3"))

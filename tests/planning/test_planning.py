@@ -233,7 +233,8 @@ def test_unreachable_robot_path_reports_per_waypoint(recordings):
 def test_figures_render_and_export(recordings, tmp_path, monkeypatch):
     import matplotlib.pyplot as plt
     from cpnet_lab import figures
-    from cpnet_lab.planning import plot_fig7, plot_joint_trajectories, plot_metrics, replay_animation
+    from cpnet_lab.planning import (animation_html, plot_fig7, plot_joint_trajectories, plot_metrics,
+                                    replay_animation)
 
     monkeypatch.setenv("CPNET_LAB_FIGURES", str(tmp_path))
     trajectories, ranks = recordings
@@ -257,7 +258,16 @@ def test_figures_render_and_export(recordings, tmp_path, monkeypatch):
     fig = plot_metrics(table, highlight=["optimum"])
     assert len(fig.axes) == 5     # the five default columns (joint_travel is NaN here but present)
     animation = replay_animation([robot_run, arm_run], frames=4)
+    assert animation.frames_rgba.shape == (4, 360, 720, 4)      # drawn once, at 80 dpi (9 x 4.5 in)
+    assert len({frame.tobytes() for frame in animation.frames_rgba}) == 4      # the arm moves
     gif = figures.save_animation(animation, "ik_replay_test", fps=5)
+    from PIL import Image, ImageSequence
+    with Image.open(gif) as image:
+        shown = [np.asarray(frame.convert("RGB")) for frame in ImageSequence.Iterator(image)]
+    assert len(shown) == 4 and shown[0].shape == (360, 720, 3)
+    player = animation_html(animation, fps=5).data
+    assert player.startswith('<div class="cpnet-replay-animation">') and 'title="Play"' in player
+    assert player.count("data:image/png;base64,") == 4
     first = gif.read_bytes()
     assert len(first) > 0
     figures.save_animation(replay_animation([robot_run, arm_run], frames=4), "ik_replay_test", fps=5)
