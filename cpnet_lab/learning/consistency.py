@@ -25,18 +25,30 @@ import numpy as np
 
 from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import LearningError
-from cpnet_lab.learning.arrays import Comparisons, TableNet, _context_codes, comparisons_from_database
+from cpnet_lab.learning.arrays import Comparisons, TableNet, comparisons_from_database
 from cpnet_lab.learning.learner import Learner
 
 __all__ = ["ConsistencyLearner", "learn_consistent_cpnet"]
 
 
-def _violations(labels: np.ndarray, codes: np.ndarray, n_codes: int):
-    """Minority counts per context and the majority table (ties -> -1)."""
-    counts = np.bincount(codes * 2 + labels, minlength=2 * n_codes).reshape(n_codes, 2)
-    violations = int(counts.min(axis=1).sum())
-    table = np.where(counts[:, 1] > counts[:, 0], 1, np.where(counts[:, 0] > counts[:, 1], 0, -1))
-    return violations, table.astype(np.int8)
+def _subset_violations(labels: np.ndarray, outcomes: np.ndarray, subsets: list, size: int):
+    """Minority counts per context and majority tables (ties -> -1) of ``labels`` for each parent subset.
+
+    The context of a row is ``sum_j outcomes[row, subset[j]] << j``; all subsets have ``size``
+    parents.  Returns the violations (list of int, one per subset) and the tables,
+    ``(len(subsets), 2**size)`` int8.
+    """
+    n_codes = 2 ** size
+    if size == 0:
+        codes = np.zeros((outcomes.shape[0], len(subsets)), dtype=np.int64)
+    else:
+        weights = np.left_shift(1, np.arange(size, dtype=np.int64))
+        codes = outcomes[:, np.asarray(subsets, dtype=np.intp)].astype(np.int64) @ weights     # (rows, subsets)
+    index = (np.arange(len(subsets), dtype=np.int64) * n_codes + codes) * 2 + labels[:, None]
+    counts = np.bincount(index.ravel(), minlength=len(subsets) * n_codes * 2).reshape(len(subsets), n_codes, 2)
+    violations = counts.min(axis=2).sum(axis=1)
+    tables = np.where(counts[..., 1] > counts[..., 0], 1, np.where(counts[..., 0] > counts[..., 1], 0, -1))
+    return [int(v) for v in violations], tables.astype(np.int8)
 
 
 def learn_consistent_cpnet(comparisons, max_parents: int = 2, tolerance: float = 0.0,
@@ -132,9 +144,9 @@ def learn_consistent_cpnet(comparisons, max_parents: int = 2, tolerance: float =
                 rows = examples[x]
                 labels = better[rows, x].astype(np.int64)
                 allowed = int(np.floor(float(tolerance) * rows.size + 1e-9))
-                for subset in itertools.combinations(placed, size):
-                    codes = _context_codes(better[rows], subset)
-                    bad, table = _violations(labels, codes, 2 ** size)
+                subsets = list(itertools.combinations(placed, size))
+                violations, subset_tables = _subset_violations(labels, better[rows], subsets, size)
+                for subset, bad, table in zip(subsets, violations, subset_tables):
                     rate = bad / rows.size if rows.size else 0.0
                     key = (bad > allowed, size, rate, x)
                     candidate = (key, x, subset, table, bad, labels)
