@@ -14,7 +14,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import append_results  # noqa: E402
 
 from cpnet_lab.recordings import encoding
-from cpnet_lab.recordings import simulate  # noqa: E402
+from cpnet_lab.synthetic import simulate  # noqa: E402
 from cpnet_lab.errors import CpnetLabError  # noqa: E402
 
 

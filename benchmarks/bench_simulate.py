@@ -37,7 +37,7 @@ HARD = ("010101011", "000010000", "111101111", "010000000", "011111111")
 _CHILD = """
 import json, sys, time
 sys.path.insert(0, sys.argv[1])
-from cpnet_lab.recordings.simulate import simulate_reach
+from cpnet_lab.synthetic.simulate import simulate_reach
 wall, cpu = time.perf_counter(), time.process_time()
 made = simulate_reach(sys.argv[2], seed=1)
 print(json.dumps({"wall": time.perf_counter() - wall, "cpu": time.process_time() - cpu,

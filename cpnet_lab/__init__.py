@@ -3,7 +3,7 @@
 The package is laid out as the paper's story, one subpackage per stage, data
 flowing one way (no stage imports a later one)::
 
-    arm -> recordings -> cpnet -> learning -> reproduction -> planning -> validation -> study
+    arm -> recordings -> synthetic -> cpnet -> learning -> reproduction -> planning -> validation -> study
 
 over a small support layer: :mod:`~cpnet_lab.paths`, :mod:`~cpnet_lab.figures`,
 :mod:`~cpnet_lab.rng`, :mod:`~cpnet_lab.errors`, :mod:`~cpnet_lab.errata`,
@@ -30,7 +30,7 @@ from cpnet_lab.errors import CpnetLabError
 __version__ = "0.1.0"
 
 #: The stages of the story, in the order data flow through them.
-STAGES = ("arm", "recordings", "cpnet", "learning", "reproduction", "planning", "validation", "study")
+STAGES = ("arm", "recordings", "synthetic", "cpnet", "learning", "reproduction", "planning", "validation", "study")
 
 # The front door: name -> subpackage that defines it.
 _FRONT_DOOR = {

@@ -3,7 +3,7 @@
     .venv/bin/python scripts/make_raw_data.py            # (re)write data/raw/
     .venv/bin/python scripts/make_raw_data.py --check    # regenerate in memory, compare with MANIFEST
 
-Every recording is SYNTHETIC: cpnet_lab.recordings.simulate.simulate_reach draws a minimum-jerk reach of a
+Every recording is SYNTHETIC: cpnet_lab.synthetic.simulate.simulate_reach draws a minimum-jerk reach of a
 virtual 175 cm subject, seen by a virtual Kinect, whose §2.3 encoding is the requested pattern
 (verified inside the generator).  To add recordings (e.g. the 10-trajectory set of the learning
 issue), append (name, pattern) pairs to a new entry of RECORDING_SETS with its own seed and rerun:
@@ -18,8 +18,8 @@ from pathlib import Path
 
 from cpnet_lab.reproduction import reconstruction as dataset
 from cpnet_lab import paths
-from cpnet_lab.recordings import simulate
-from cpnet_lab.recordings.synthetic_robustness import MIN_MARGIN, ROBUST_ACCEPTANCE, robustness_summary
+from cpnet_lab.synthetic import simulate
+from cpnet_lab.synthetic.grid import MIN_MARGIN, ROBUST_ACCEPTANCE, robustness_summary
 
 #: Named sets of recordings: set name → [(file stem, 9-bit pattern, seed), ...].
 RECORDING_SETS = {
@@ -36,10 +36,10 @@ MANIFEST = "MANIFEST.sha256"
 README = """# data/raw — SYNTHETIC recordings
 
 **These recordings are synthetic.** The paper's Kinect recordings were never published. Every file
-here was written by `scripts/make_raw_data.py` with `cpnet_lab.recordings.simulate.simulate_reach`, and nothing
+here was written by `scripts/make_raw_data.py` with `cpnet_lab.synthetic.simulate.simulate_reach`, and nothing
 else writes to this directory.
 
-How they are made (details in the `cpnet_lab.recordings.simulate` docstring and `cpnet_lab.errata`):
+How they are made (details in the `cpnet_lab.synthetic.simulate` docstring and `cpnet_lab.errata`):
 
 - subject: one right-handed male, 175 cm, right arm of `cpnet_lab.arm.HUMAN_ARM`, shoulder
   still; rest with the arm hanging (D0) for about 1.3 s, about 2.9–3.1 s of motion (detected as
@@ -58,7 +58,7 @@ How they are made (details in the `cpnet_lab.recordings.simulate` docstring and 
   (Fig. 5) to its pattern under every documented preprocessing choice — the mean and the median
   filter, radius 2–5, speed threshold 0.04 / 0.05 / 0.06 m/s (the default ± 20 %), 24 settings —
   with every passing point at least {min_margin:.1f} mm from its reference
-  (`cpnet_lab.recordings.synthetic_robustness.ROBUST_ACCEPTANCE`). The reach is planned so that the
+  (`cpnet_lab.synthetic.grid.ROBUST_ACCEPTANCE`). The reach is planned so that the
   whole speed band is crossed within a frame at both ends (a brief submovement from rest and a brief
   final submovement to rest); Kinect noise (about 2.9 cm RMS, spikes and untracked frames, not
   reduced) still moves the crossing, and a noise draw that breaks a setting is redrawn (the number
@@ -72,7 +72,7 @@ How they are made (details in the `cpnet_lab.recordings.simulate` docstring and 
 | --- | --- | --- | --- |
 {rows}
 
-Robustness to the preprocessing options (`cpnet_lab.recordings.synthetic_robustness`, measured on
+Robustness to the preprocessing options (`cpnet_lab.synthetic.grid`, measured on
 these files over the 24 settings): the smallest |bit margin| over all of them and over the 8 filter
 settings at the default threshold, how many of the 24 keep the code, and where each speed threshold
 detects the start and the end of the reach ({stable} of the {count} files keep their code in all 24

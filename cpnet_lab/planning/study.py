@@ -278,7 +278,7 @@ ERRATA = (
         paper="The 10 scored recordings are not published.",
         ours="recorded_trajectories(source='auto'): data/raw/learn10_scores.csv and the learn10_<name>.json "
              "recordings it lists, each through the default §2.3 chain, when they exist; otherwise the same "
-             "recordings generated in memory by cpnet_lab.recordings.simulate (seeds SIMULATED_SEED + k) and run "
+             "recordings generated in memory by cpnet_lab.synthetic.simulate (seeds SIMULATED_SEED + k) and run "
              "through the same chain. Ranks are competition ranks of the scores (ties share a rank).",
         why="One function decides, so the notebooks have no branching and switch to the files as soon "
             "as scripts/make_raw_data.py writes them.",

@@ -1,11 +1,12 @@
-"""Stage 2 (paper §2.3, Alg. 1, Fig. 5, Table 1): Kinect and motion-capture readers, segmentation, the eq. (6) filter, 11-point resampling, the Fig. 5 encoding, and the synthetic-recording generator.
+"""Stage 2 (paper §2.3, Alg. 1, Fig. 5, Table 1): Kinect and motion-capture readers, segmentation, the eq. (6) filter, 11-point resampling, and the Fig. 5 encoding.
 
 Modules, in the order data flow through them: ``tidy`` (the frame table every reader returns),
 ``jsonstream``, ``azure`` and ``csv_readers`` (the Kinect formats), ``mocap``, ``c3d_files``,
 ``trc`` and ``vicon_csv`` (the motion-capture formats and their lab axes), ``readers`` (:func:`read_recording`),
 ``filtering`` (eq. 6), ``segmentation`` (Alg. 1, the reach, D0), ``resampling`` (11 points),
-``preprocessing`` (the one-call chain), ``encoding`` (Fig. 5, Table 1), ``raw`` (data/raw) and
-``simulate`` (the synthetic recordings); ``plots`` draws Fig. 3, 4, 5 and the filters.
+``preprocessing`` (the one-call chain), ``encoding`` (Fig. 5, Table 1) and ``raw`` (data/raw);
+``plots`` draws Fig. 3, 4, 5 and the filters.  The synthetic recordings are made by the next stage,
+:mod:`cpnet_lab.synthetic`, which uses this chain.
 """
 
 from __future__ import annotations
@@ -41,16 +42,11 @@ from cpnet_lab.recordings import plots
 from cpnet_lab.recordings.plots import plot_wrist_motion, plot_filters, plot_trajectories, plot_point_profile
 from cpnet_lab.recordings import raw
 from cpnet_lab.recordings.raw import raw_recording, raw_notice
-from cpnet_lab.recordings import simulate
-from cpnet_lab.recordings.simulate import (
-    FPS, KinectPlacement, KinectNoise, DEFAULT_TARGET, ReachPlan, SimulatedRecording,
-    minimum_jerk_through, plan_reach, arm_reachable, simulate_reach, write_recordings, sha256,
-)
 
 __all__ = ['FORMATS', 'MOCAP_FORMATS', 'read_recording', 'detect_format', 'read_azure_json', 'read_c3d',
     'read_trc', 'read_vicon_csv', 'write_c3d', 'write_trc', 'kinect_from_lab', 'segment_reach', 'FILTERS',
     'apply_filter', 'N_POINTS', 'resample', 'ProcessedReach', 'process_recording',
     'load_trajectory', 'trajectories_by_choice', 'encode', 'point_profile', 'pattern_to_string',
     'string_to_pattern', 'PAPER_PATTERNS', 'track_data_table', 'table1_codes', 'choice_table',
-    'raw_recording', 'raw_notice', 'simulate_reach', 'write_recordings', 'plot_wrist_motion',
+    'raw_recording', 'raw_notice', 'plot_wrist_motion',
     'plot_filters', 'plot_trajectories', 'plot_point_profile']

@@ -118,7 +118,7 @@ def planned_likeness(code: str, margin: float = 0.45, length: float | None = Non
         mm (higher = more human-like).
     """
     if length is None:
-        from cpnet_lab.recordings import simulate
+        from cpnet_lab.synthetic import simulate
 
         length = float(np.linalg.norm(simulate.DEFAULT_TARGET - simulate.rest_wrist()))
     fractions = np.arange(1, 10) / 10
@@ -132,8 +132,8 @@ def recorded_likeness(codes, seeds) -> np.ndarray:
 
     The recordings are made as ``scripts/make_raw_data.py`` makes them (same seeds and acceptance), so
     the scores are those of the committed files."""
-    from cpnet_lab.recordings import simulate
-    from cpnet_lab.recordings.synthetic_robustness import ROBUST_ACCEPTANCE
+    from cpnet_lab.synthetic import simulate
+    from cpnet_lab.synthetic.grid import ROBUST_ACCEPTANCE
     from cpnet_lab.reproduction.subject import human_likeness
 
     return np.array([human_likeness(simulate.simulate_reach(c, seed=int(s), **ROBUST_ACCEPTANCE).trajectory)

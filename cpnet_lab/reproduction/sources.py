@@ -8,7 +8,7 @@ One vocabulary, :data:`SOURCES`:
   ``better,worse``, trajectory names; without that file the scores decide
   every pair, equal scores giving none);
 * ``"simulated"`` — the same recordings generated in memory by
-  :func:`cpnet_lab.recordings.simulate.simulate_reach` (nothing is written),
+  :func:`cpnet_lab.synthetic.simulate.simulate_reach` (nothing is written),
   with the stored judgments;
 * ``"dataset"`` — the codes and judgments stored in
   :mod:`cpnet_lab.reproduction.reconstruction`, no recordings (fast);
@@ -395,8 +395,8 @@ def recorded_trajectories(source: str = "auto", directory=None, seed: int = SIMU
     """
     from cpnet_lab.recordings import preprocessing
     from cpnet_lab.recordings import readers as recording
-    from cpnet_lab.recordings import simulate
-    from cpnet_lab.recordings.synthetic_robustness import ROBUST_ACCEPTANCE
+    from cpnet_lab.synthetic import simulate
+    from cpnet_lab.synthetic.grid import ROBUST_ACCEPTANCE
     from cpnet_lab.reproduction import reconstruction
 
     source, directory = _resolve(source, directory, "simulated", RECORDED_SOURCES, PlanningError)
@@ -427,7 +427,7 @@ def recorded_trajectories(source: str = "auto", directory=None, seed: int = SIMU
             scores.append(float(score))
             files.append(file)
         note = (f"{scores_path} not found, so the {len(files)} recordings were generated in memory with "
-                f"cpnet_lab.recordings.simulate.simulate_reach (seeds {int(seed)}..{int(seed) + len(files) - 1}), the "
+                f"cpnet_lab.synthetic.simulate.simulate_reach (seeds {int(seed)}..{int(seed) + len(files) - 1}), the "
                 "generator of scripts/make_raw_data.py, and run through the same §2.3 chain; once the "
                 "files exist they are read instead.")
     trajectories = np.array([r.trajectory for r in reaches])

@@ -268,7 +268,7 @@ def test_figures_render_and_export(recordings, tmp_path, monkeypatch):
 # --- recorded_trajectories and plan_study -----------------------------------------------------------
 
 from cpnet_lab.reproduction import dataset
-from cpnet_lab.recordings import simulate                                     # noqa: E402
+from cpnet_lab.synthetic import simulate                                     # noqa: E402
 from cpnet_lab.errors import DataFileError                                  # noqa: E402
 from cpnet_lab.planning import (SIMULATED_SEED, PlanStudy, RecordedSet, plan_study,  # noqa: E402
                                 plot_tracking_error, recorded_trajectories)

@@ -140,7 +140,7 @@ def test_public_functions_of_the_recording_modules_document_parameters_and_retur
     """numpy-style docstrings: a Parameters section if it takes arguments, a Returns section if a function."""
     import inspect
 
-    from cpnet_lab.recordings import simulate
+    from cpnet_lab.synthetic import simulate
 
     missing = []
     for module in (recording, preprocessing, simulate, encoding):

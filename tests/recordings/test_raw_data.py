@@ -8,7 +8,7 @@ import pytest
 from cpnet_lab.recordings import encoding
 from cpnet_lab import paths
 from cpnet_lab.recordings import preprocessing
-from cpnet_lab.recordings import simulate
+from cpnet_lab.synthetic import simulate
 
 RAW = paths.raw_dir()
 
@@ -104,7 +104,7 @@ def test_codes_under_the_preprocessing_grid():
     """Every recording keeps its code under both filters, radius 2-5 and speed thresholds 0.04 / 0.05 /
     0.06 m/s (24 settings) with every passing point >= 5 mm from its reference; the README and the
     erratum state the numbers of the files."""
-    from cpnet_lab.recordings import synthetic_robustness as R
+    from cpnet_lab.synthetic import grid as R
 
     assert len(R.FULL_GRID) == 24 and {o["speed_threshold"] for o in R.FULL_GRID} == {0.04, 0.05, 0.06}
     assert R.ROBUST_ACCEPTANCE["accept_options"] == R.FULL_GRID
@@ -143,6 +143,6 @@ def test_readme_states_the_noise_draws_of_each_file():
 
 
 def simulate_attempts_budget():
-    from cpnet_lab.recordings.synthetic_robustness import ROBUST_ACCEPTANCE
+    from cpnet_lab.synthetic.grid import ROBUST_ACCEPTANCE
 
     return ROBUST_ACCEPTANCE["max_attempts"]

@@ -4,7 +4,7 @@
 import pytest
 
 from cpnet_lab.errors import DataFileError, InputError, PlanningError
-from cpnet_lab.recordings import simulate
+from cpnet_lab.synthetic import simulate
 from cpnet_lab.reproduction import (check_reproduction, load_data, recorded_trajectories, reproduce_paper,
                                     reproduction_window, search_dataset, Subject)
 from cpnet_lab.reproduction.dataset import database

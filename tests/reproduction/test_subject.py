@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from cpnet_lab.errors import InputError
-from cpnet_lab.recordings import simulate
+from cpnet_lab.synthetic import simulate
 from cpnet_lab.reproduction import dataset as D
 from cpnet_lab.reproduction import recorded_trajectories, load_data
 from cpnet_lab.reproduction.search import TARGETS, planned_likeness

@@ -3,7 +3,7 @@
 import pytest
 
 from cpnet_lab.errors import InputError
-from cpnet_lab.recordings.synthetic_plan import plan_reach
+from cpnet_lab.synthetic.plan import plan_reach
 
 
 @pytest.mark.parametrize("submovements, fragment", [

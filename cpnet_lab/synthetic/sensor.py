@@ -1,10 +1,10 @@
 """The virtual subject and Kinect of the synthetic recordings: skeleton, camera, noise, JSON layout.
 
-Used by :mod:`cpnet_lab.recordings.simulate` (see its docstring for the protocol).
+Used by :mod:`cpnet_lab.synthetic.simulate` (see its docstring for the protocol).
 
 Examples
 --------
->>> from cpnet_lab.recordings.synthetic_sensor import rest_wrist
+>>> from cpnet_lab.synthetic.sensor import rest_wrist
 >>> rest_wrist().round(4).tolist()
 [0.0, 0.0, -0.5535]
 """
@@ -230,9 +230,9 @@ def _document(times, camera_joints, tracked, name: str, pattern: str, seed: int)
         frames.append({"bodies": [{"body_id": 1, "joint_positions": positions}], "frame_id": k,
                        "num_bodies": 1, "timestamp_usec": stamp})
     return {
-        "k4abt_sdk_version": "synthetic (cpnet_lab.recordings.simulate; not a real Azure Kinect recording)",
+        "k4abt_sdk_version": "synthetic (cpnet_lab.synthetic.simulate; not a real Azure Kinect recording)",
         "source_file": f"{name}.mkv (none: simulated)",
-        "synthetic": {"generator": "cpnet_lab.recordings.simulate.simulate_reach", "pattern": pattern, "seed": seed,
+        "synthetic": {"generator": "cpnet_lab.synthetic.simulate.simulate_reach", "pattern": pattern, "seed": seed,
                       "note": "SYNTHETIC DATA: minimum-jerk reach of a virtual subject seen by a virtual "
                               "Kinect; joint_orientations are not simulated"},
         "joint_names": list(recording.AZURE_JOINT_NAMES),

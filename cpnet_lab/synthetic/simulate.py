@@ -47,14 +47,14 @@ What is guaranteed, and what is only measured:
   ``rest_before`` (1.2 s), end ``duration`` (3.2 s) later — and encoding to the
   pattern; every passing point is aimed at ≥ 0.8 × its margin on its side
   (``margin`` × |target|/10 ≈ 2.2 cm, a slow first or last point
-  :data:`~cpnet_lab.recordings.synthetic_plan.SUBMOVEMENTS` × |target|/10); the
+  :data:`~cpnet_lab.synthetic.plan.SUBMOVEMENTS` × |target|/10); the
   plan whose noise-free recording keeps the code best over the robustness grid
   is taken;
 * **after noise** (the written recording, :attr:`SimulatedRecording.trajectory`):
   only the encoding is guaranteed — noise is redrawn until the default chain
   encodes the pattern (and, with ``accept_options`` and ``min_margin``, until
   every listed chain setting does with that margin, as ``scripts/make_raw_data.py``
-  asks through :data:`cpnet_lab.recordings.synthetic_robustness.ROBUST_ACCEPTANCE`:
+  asks through :data:`cpnet_lab.synthetic.grid.ROBUST_ACCEPTANCE`:
   all 24 settings of the filter × radius × speed-threshold grid, 5 mm).  The
   noise itself is never reduced; the detected duration and the margins move
   with it and are measured, not guaranteed: ``data/raw/README.md`` states the
@@ -62,8 +62,8 @@ What is guaranteed, and what is only measured:
   committed recording needed (measured by ``scripts/make_raw_data.py`` when it
   writes them).
 
-The generator lives in three modules: :mod:`~cpnet_lab.recordings.synthetic_plan` (minimum
-jerk, the planner, reachability), :mod:`~cpnet_lab.recordings.synthetic_sensor` (skeleton,
+The generator lives in three modules: :mod:`~cpnet_lab.synthetic.plan` (minimum
+jerk, the planner, reachability), :mod:`~cpnet_lab.synthetic.sensor` (skeleton,
 camera, noise, JSON layout) and this one (noise draws, acceptance, writing files).
 """
 
@@ -86,17 +86,17 @@ from cpnet_lab.errors import InputError, RecordingError
 from cpnet_lab.recordings import encoding
 from cpnet_lab.recordings import preprocessing
 from cpnet_lab.recordings import readers as recording
-from cpnet_lab.recordings.synthetic_plan import (  # noqa: F401  (re-exported)
+from cpnet_lab.synthetic.plan import (  # noqa: F401  (re-exported)
     EDGE_PROFILES, ReachPlan, _frames_from_positions, arm_reachable, minimum_jerk_through, plan_reach,
 )
-from cpnet_lab.recordings.synthetic_sensor import (  # noqa: F401  (re-exported)
+from cpnet_lab.synthetic.sensor import (  # noqa: F401  (re-exported)
     DEFAULT_TARGET, FPS, NO_NOISE, KinectNoise, KinectPlacement, _arm_lengths, _document, _measure,
     _skeleton, rest_wrist,
 )
 
 #: Re-exported from the generator's two helper modules (tests and notebooks use them from here).
 _REEXPORTED = (EDGE_PROFILES, _frames_from_positions, _arm_lengths)
-from cpnet_lab.recordings.synthetic_robustness import accepted
+from cpnet_lab.synthetic.grid import accepted
 from cpnet_lab.rng import make_rng
 
 __all__ = [
@@ -226,7 +226,7 @@ def simulate_reach(pattern, seed: int = 0, name: str = "reach", target=DEFAULT_T
         Options of :func:`cpnet_lab.recordings.preprocessing.process_frame` under which the
         guarantee holds (default: the chain's defaults).
     accept_options : sequence of dict, optional
-        Further option sets (e.g. :data:`cpnet_lab.recordings.synthetic_robustness.FILTER_GRID`)
+        Further option sets (e.g. :data:`cpnet_lab.synthetic.grid.FILTER_GRID`)
         under which a noise draw must also encode to the pattern.
     min_margin : float, optional
         Smallest |bit margin| (m) a draw must have under ``pipeline_options`` and every
@@ -390,7 +390,7 @@ ERRATA = (
         kind="reconstruction",
         paper="One subject's Kinect reaches (3–4 s, shoulder still, zero velocity at both ends); the "
               "recordings were not published.",
-        ours="Synthetic recordings from cpnet_lab.recordings.simulate: minimum-jerk reaches (Flash & Hogan 1985) "
+        ours="Synthetic recordings from cpnet_lab.synthetic.simulate: minimum-jerk reaches (Flash & Hogan 1985) "
              "with a via point, further via points at the passing instants where a requested pattern "
              "needs them, checked reachable by HUMAN_ARM, seen by a virtual Kinect at 2.5 m with "
              "≈2.9 cm RMS error and untracked frames, guaranteed to encode to the requested pattern "

@@ -9,7 +9,7 @@ from cpnet_lab.recordings import encoding
 from cpnet_lab import arm
 from cpnet_lab.recordings import preprocessing
 from cpnet_lab.recordings import readers as recording
-from cpnet_lab.recordings import simulate
+from cpnet_lab.synthetic import simulate
 from cpnet_lab.errors import CpnetLabError, InputError
 from cpnet_lab.rng import make_rng
 

@@ -1,11 +1,11 @@
 """Minimum-jerk reaches planned for a requested Fig. 5 code (noise-free), and the reachability check.
 
-Used by :mod:`cpnet_lab.recordings.simulate` (see its docstring for the protocol).
+Used by :mod:`cpnet_lab.synthetic.simulate` (see its docstring for the protocol).
 
 Examples
 --------
 >>> import numpy as np
->>> from cpnet_lab.recordings.synthetic_plan import minimum_jerk_through
+>>> from cpnet_lab.synthetic.plan import minimum_jerk_through
 >>> path = minimum_jerk_through([0.0, 1.0], [np.zeros(3), np.ones(3)])
 >>> path(np.array([0.5])).round(3).tolist()
 [[0.5, 0.5, 0.5]]
@@ -25,8 +25,8 @@ from cpnet_lab.recordings import encoding
 from cpnet_lab.recordings import preprocessing
 from cpnet_lab.recordings import readers as recording
 from cpnet_lab.recordings import segmentation
-from cpnet_lab.recordings.synthetic_robustness import FULL_GRID, margin_under
-from cpnet_lab.recordings.synthetic_sensor import DEFAULT_TARGET, FPS, KinectPlacement, _arm_lengths, rest_wrist
+from cpnet_lab.synthetic.grid import FULL_GRID, margin_under
+from cpnet_lab.synthetic.sensor import DEFAULT_TARGET, FPS, KinectPlacement, _arm_lengths, rest_wrist
 
 __all__ = ["ReachPlan", "EDGE_PROFILES", "SUBMOVEMENTS", "ROBUST_PLAN_MARGIN", "minimum_jerk_through", "plan_reach", "arm_reachable"]
 
@@ -333,7 +333,7 @@ def plan_reach(pattern, target=DEFAULT_TARGET, duration: float = 3.2, rest_befor
         speed at ``τ_1`` (departure at ``τ_9``) as a fraction of the secant speed.
     robust_grid : sequence of dict
         Chain settings the noise-free plan is checked under (default
-        :data:`~cpnet_lab.recordings.synthetic_robustness.FULL_GRID`); its speed
+        :data:`~cpnet_lab.synthetic.grid.FULL_GRID`); its speed
         thresholds are the band the edges are timed for.
     robust_margin : float
         Bit margin (m) under ``robust_grid`` at which a candidate is taken at once.
