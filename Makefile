@@ -126,12 +126,13 @@ notebooks: $(STAMP)
 	$(BIN)/python -m pytest --nbmake --nbmake-timeout=1200 $(XDIST) $(NOTEBOOKS)
 
 EXECUTE := --to notebook --execute --ExecutePreprocessor.timeout=1200 --output-dir build/executed
-# The notebooks run $(JOBS) at a time (no notebook reads what a later one writes); the overview (00),
-# whose gallery shows the exported figures, runs last, once every figure is written.
+# The notebooks run $(JOBS) at a time (no notebook reads what a later one writes), the later (longer)
+# ones first so the two cores stay busy; the overview (00), whose gallery shows the exported
+# figures, runs last, once every figure is written.
 OVERVIEW := $(filter notebooks/00_%,$(NOTEBOOKS))
 reproduce: $(STAMP)
 	@mkdir -p build/executed
-	printf '%s\n' $(filter-out $(OVERVIEW),$(NOTEBOOKS)) | \
+	printf '%s\n' $(filter-out $(OVERVIEW),$(NOTEBOOKS)) | sort -r | \
 	    xargs -P $(JOBS) -I '{}' $(BIN)/jupyter nbconvert $(EXECUTE) --log-level=WARN '{}'
 	$(if $(OVERVIEW),$(BIN)/jupyter nbconvert $(EXECUTE) --log-level=WARN $(OVERVIEW))
 	@echo "Executed copies are in build/executed/; figures are in figures/."
