@@ -103,7 +103,9 @@ def _walk(model_id: str, state: dict, found: dict, seen: set):
     name, values = model.get("model_name", ""), model.get("state", {})
     if name == "ImageModel":
         for buffer in model.get("buffers", []):
-            if buffer.get("path") == ["value"] and buffer.get("encoding") == "base64":
+            # an image the widget never filled (e.g. a pair not drawn in a headless run) is left out:
+            # an empty picture would be a broken image in the page
+            if buffer.get("path") == ["value"] and buffer.get("encoding") == "base64" and buffer.get("data"):
                 found["images"].append((values.get("format", "png"), buffer["data"]))
     elif name in ("HTMLModel", "HTMLMathModel") and _text(values.get("value", "")).strip():
         found["html"].append(_text(values["value"]))

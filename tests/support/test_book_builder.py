@@ -106,6 +106,18 @@ def test_output_widget_contents_and_nested_views_are_kept_and_a_widget_without_s
     assert note["data"]["text/plain"].endswith("run this notebook in JupyterLab to use the widget.")
 
 
+def test_an_image_the_widget_never_filled_is_left_out():
+    """A headless run leaves a widget's images empty (e.g. a judging pair not drawn): no broken image."""
+    state = {"box": {"model_name": "VBoxModel", "state": {"children": ["IPY_MODEL_empty", "IPY_MODEL_full"]}},
+             "empty": {"model_name": "ImageModel", "state": {"format": "png"},
+                       "buffers": [{"path": ["value"], "encoding": "base64", "data": ""}]},
+             "full": {"model_name": "ImageModel", "state": {"format": "png"},
+                      "buffers": [{"path": ["value"], "encoding": "base64", "data": PNG}]}}
+    outputs = book.static_widgets(_nb([_code("w", [_view("box")])], state))["cells"][0]["outputs"]
+    images = [o["data"]["image/png"] for o in outputs if "image/png" in o.get("data", {})]
+    assert images == [PNG]
+
+
 def test_widget_view_without_saved_state_is_an_error_naming_the_cell():
     nb = _nb([_code("a"), _code("w", [_view("gone")])], {})
     with pytest.raises(CpnetLabError, match=r"04, cell 1: the widget gone has no saved state"):
