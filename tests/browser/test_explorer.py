@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import base64
 import json
+import warnings
 
 import pytest
 
@@ -90,20 +91,51 @@ def _type_value(page, index: int, value: float):
     readout.press("Enter")
 
 
+#: The kernel has heard slider ``i``: the explorer's readout equals the slider's own.
+_SETTLED = """([s, i]) => { const box = document.querySelector(s);
+    const slider = box.querySelectorAll('.widget-readout')[i].textContent;
+    return box.querySelector(i === 0 ? '.cpnet-alpha1' : '.cpnet-alpha2').textContent === slider; }"""
+
+
 def _drag(page, index: int, value: float) -> float:
+    """Drag slider ``index``'s handle to ``value`` of its track, as a person does; returns the readout.
+
+    The kernel must hear the release: the explorer's own readout (kernel side) must come to equal
+    the slider's readout (browser side).  A drag whose release the kernel never hears is retried
+    once, with a warning; twice is a failure, with a screenshot in ``build/browser/``.
+    """
     box = page.locator(PANEL)
-    track = box.locator(".noUi-target").nth(index).bounding_box()
-    handle = box.locator(".noUi-handle").nth(index).bounding_box()
-    y = handle["y"] + handle["height"] / 2
-    page.mouse.move(handle["x"] + handle["width"] / 2, y)
-    page.mouse.down()
-    page.mouse.move(track["x"] + value * track["width"], y, steps=5)
-    page.mouse.up()
-    return float(box.locator(".widget-readout").nth(index).inner_text())
+    for attempt in (1, 2):
+        page.evaluate("() => document.activeElement && document.activeElement.blur()")
+        box.scroll_into_view_if_needed()
+        track = box.locator(".noUi-target").nth(index).bounding_box()
+        handle = box.locator(".noUi-handle").nth(index).bounding_box()
+        y = handle["y"] + handle["height"] / 2
+        page.mouse.move(handle["x"] + handle["width"] / 2, y)
+        page.mouse.down()
+        page.mouse.move(track["x"] + value * track["width"], y, steps=5)
+        page.mouse.up()
+        landed = box.locator(".widget-readout").nth(index).inner_text()
+        try:
+            page.wait_for_function(_SETTLED, arg=[PANEL, index], timeout=20_000)
+            return float(landed)
+        except Exception:
+            shown = _readouts(page)
+            page.screenshot(path=str(SHOTS / f"explorer_drag_unheard_{attempt}.png"))
+            if attempt == 2:
+                raise AssertionError(f"the kernel never heard the drag: slider reads {landed}, "
+                                     f"the explorer shows {shown}") from None
+            warnings.warn(f"drag of slider {index} to {landed} not heard by the kernel "
+                          f"(explorer shows {shown}); dragging again", stacklevel=2)
 
 
 def _arrive(page, a1: float, a2: float, old_src: str | None):
-    page.wait_for_function(_ARRIVED, arg=[PANEL, f"{a1:.2f}", f"{a2:.2f}", old_src], timeout=60_000)
+    try:
+        page.wait_for_function(_ARRIVED, arg=[PANEL, f"{a1:.2f}", f"{a2:.2f}", old_src], timeout=60_000)
+    except Exception:
+        page.screenshot(path=str(SHOTS / "explorer_not_arrived.png"))
+        raise AssertionError(f"the explorer never showed α1 = {a1:.2f}, α2 = {a2:.2f} with a new picture: "
+                             f"it shows {_readouts(page)} (screenshot explorer_not_arrived.png)") from None
 
 
 def test_sliders_move_readouts_and_picture(explorer_page):
