@@ -25,8 +25,9 @@ from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import InputError, RecordingError
 from cpnet_lab.recordings.tidy import LENGTH_UNITS, check_path, finish, shown
 
-__all__ = ["AXES", "DEFAULT_UP", "DEFAULT_FORWARD", "parse_axis", "kinect_from_lab", "choose_marker",
-           "header_units", "lab_frame", "output_path", "lab_markers", "ERRATA"]
+__all__ = ["AXES", "DEFAULT_UP", "DEFAULT_FORWARD", "VICON_SECTIONS", "text_format", "parse_axis",
+           "kinect_from_lab", "choose_marker",
+           "header_units", "lab_frame", "text_marker_frame", "output_path", "lab_markers", "ERRATA"]
 
 #: Axis names of a lab frame.
 AXES = ("x", "y", "z")
@@ -36,6 +37,36 @@ DEFAULT_UP = "+z"
 DEFAULT_FORWARD = "+x"
 _UNIT_NAMES = {"mm": "mm", "millimeters": "mm", "millimetres": "mm", "cm": "cm", "centimeters": "cm",
                "centimetres": "cm", "m": "m", "meters": "m", "metres": "m"}
+
+
+#: First cells of the section lines of a Vicon Nexus CSV export.
+VICON_SECTIONS = ("Trajectories", "Devices", "Model Outputs", "Joints", "Segments")
+
+
+def text_format(first_line: str) -> str | None:
+    """Which text motion-capture export a file's first line opens, if any.
+
+    Parameters
+    ----------
+    first_line : str
+
+    Returns
+    -------
+    {"trc", "vicon_csv"} or None
+        ``"trc"`` for an OpenSim TRC header (``PathFileType``), ``"vicon_csv"``
+        for a Nexus CSV section line (``Trajectories``, ``Devices``, ...).
+
+    Examples
+    --------
+    >>> [text_format(line) for line in ("PathFileType\t4\t(X/Y/Z)\treach.trc", "Trajectories,,,,", "t,x,y,z")]
+    ['trc', 'vicon_csv', None]
+    """
+    line = first_line.lstrip("\ufeff")
+    if line.strip().lower().startswith("pathfiletype"):
+        return "trc"
+    if line.split(",", 1)[0].strip() in VICON_SECTIONS:
+        return "vicon_csv"
+    return None
 
 
 def parse_axis(spec, option: str) -> np.ndarray:
@@ -299,6 +330,53 @@ def lab_frame(times_s, positions, valid, source, units, up=DEFAULT_UP, forward=D
     metres = np.asarray(positions, dtype=float).reshape(-1, 3) * LENGTH_UNITS[units]
     frame = finish(times_s, metres @ rotation.T, valid, source, units, sensor="mocap")
     frame.attrs.update(up=up, forward=forward)
+    return frame
+
+
+def text_marker_frame(times_s, positions, line_numbers, label, source, units, up=DEFAULT_UP,
+                      forward=DEFAULT_FORWARD):
+    """Finish a text reader (TRC, Vicon CSV): one marker's cells → the tidy frame, with its label.
+
+    A frame is seen (three numbers) or unseen (three empty cells); some of X, Y, Z
+    empty is an error naming the line.
+
+    Parameters
+    ----------
+    times_s : array_like, shape (n,)
+        Frame times, seconds.
+    positions : array_like, shape (n, 3)
+        The marker in the lab frame, in ``units``; NaN where a cell was empty.
+    line_numbers : sequence of int, length n
+        The file line of each frame (1-based), for messages.
+    label : str
+        The marker's label, kept in ``attrs["marker"]``.
+    source, units, up, forward
+        As :func:`lab_frame`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        As :func:`lab_frame`.
+
+    Examples
+    --------
+    >>> xyz = np.array([[1.0, 2.0, 3.0], [np.nan, np.nan, np.nan]])
+    >>> frame = text_marker_frame([0.0, 0.01], xyz, [6, 7], "WRIST", "a.trc", "m")
+    >>> frame["tracked"].tolist(), frame.attrs["marker"]
+    ([True, False], 'WRIST')
+    >>> xyz[1, 0] = 1.0
+    >>> text_marker_frame([0.0, 0.01], xyz, [6, 7], "WRIST", "a.trc", "m")
+    Traceback (most recent call last):
+    ...
+    cpnet_lab.errors.RecordingError: a.trc: line 7: marker 'WRIST' has some of X, Y, Z empty; a frame is either seen (three numbers) or unseen (three empty cells)
+    """
+    seen = np.isfinite(np.asarray(positions, dtype=float))
+    partial = seen.any(axis=1) & ~seen.all(axis=1)
+    if np.any(partial):
+        raise RecordingError(f"{source}: line {line_numbers[int(np.argmax(partial))]}: marker {label!r} has some "
+                             "of X, Y, Z empty; a frame is either seen (three numbers) or unseen (three empty cells)")
+    frame = lab_frame(times_s, positions, seen.all(axis=1), source, units, up, forward)
+    frame.attrs["marker"] = label
     return frame
 
 

@@ -50,8 +50,9 @@ from cpnet_lab.recordings.csv_readers import KINECT_V2_JOINT_TYPES, read_kinect_
 from cpnet_lab.recordings.segmentation import (ReachSegment, check_gaps, drop_untracked, relative_to_rest,
                                                rest_pose, segment_reach, wrist_speed)
 from cpnet_lab.recordings.tidy import COLUMNS, check_path, shown
-from cpnet_lab.recordings.trc import looks_like_trc, read_trc, write_trc
-from cpnet_lab.recordings.vicon_csv import looks_like_vicon_csv, read_vicon_csv
+from cpnet_lab.recordings.mocap import text_format
+from cpnet_lab.recordings.trc import read_trc, write_trc
+from cpnet_lab.recordings.vicon_csv import read_vicon_csv
 
 __all__ = [
     "AZURE_JOINT_NAMES",
@@ -143,10 +144,11 @@ def detect_format(path, joint_column: str = "JointType") -> str:
     if suffix == ".json":
         return "azure_json"
     first = _first_line(path)
-    if suffix == ".trc" or looks_like_trc(first):
+    if suffix == ".trc":
         return "trc"
-    if looks_like_vicon_csv(first):
-        return "vicon_csv"
+    sniffed = text_format(first)
+    if sniffed is not None:
+        return sniffed
     return "kinect_v2_csv" if isinstance(joint_column, str) and joint_column in first else "xyz_csv"
 
 

@@ -24,33 +24,15 @@ import pandas as pd
 
 from cpnet_lab.errors import InputError, RecordingError
 from cpnet_lab.recordings.mocap import (DEFAULT_FORWARD, DEFAULT_UP, choose_marker, header_units, kinect_from_lab,
-                                        lab_frame, lab_markers, number_cell, output_path)
+                                        lab_markers, number_cell, output_path, text_format,
+                                        text_marker_frame)
 from cpnet_lab.recordings.tidy import LENGTH_UNITS, read_text, shown
 
-__all__ = ["TRC_HEADER_KEYS", "looks_like_trc", "read_trc", "write_trc"]
+__all__ = ["TRC_HEADER_KEYS", "read_trc", "write_trc"]
 
 #: Keys of a TRC file's second line, in order.
 TRC_HEADER_KEYS = ("DataRate", "CameraRate", "NumFrames", "NumMarkers", "Units", "OrigDataRate",
                    "OrigDataStartFrame", "OrigNumFrames")
-
-
-def looks_like_trc(first_line: str) -> bool:
-    """Whether a file's first line is a TRC header (``PathFileType``).
-
-    Parameters
-    ----------
-    first_line : str
-
-    Returns
-    -------
-    bool
-
-    Examples
-    --------
-    >>> looks_like_trc("PathFileType\\t4\\t(X/Y/Z)\\treach.trc"), looks_like_trc("t,x,y,z")
-    (True, False)
-    """
-    return first_line.lstrip("\ufeff").strip().lower().startswith("pathfiletype")
 
 
 def _cells(line: str) -> list[str]:
@@ -114,7 +96,7 @@ def read_trc(path, marker: str | None = None, up: str = DEFAULT_UP, forward: str
         header_units(None, units, source)
     text = read_text(path)
     lines = text.splitlines()
-    if not looks_like_trc(lines[0]):
+    if not lines or text_format(lines[0]) != "trc":
         raise RecordingError(f"{source}: not a TRC file (the first line does not start with PathFileType)")
     if len(lines) < 5:
         raise RecordingError(f"{source}: truncated: a TRC file has 5 header lines, this one has {len(lines)}")
@@ -161,15 +143,8 @@ def read_trc(path, marker: str | None = None, up: str = DEFAULT_UP, forward: str
             raise RecordingError(f"{source}: line {line_no}: the Time cell is empty")
         positions[k] = [number_cell(cells[2 + 3 * index + j], line_no, f"{labels[index]} {'XYZ'[j]}", source)
                         for j in range(3)]
-    seen = np.isfinite(positions)
-    partial = seen.any(axis=1) & ~seen.all(axis=1)
-    if np.any(partial):
-        k = int(np.argmax(partial))
-        raise RecordingError(f"{source}: line {rows[k][0]}: marker {labels[index]!r} has some of X, Y, Z "
-                             "empty; a frame is either seen (three numbers) or unseen (three empty cells)")
-    frame = lab_frame(times, positions, seen.all(axis=1), source, units, up, forward)
-    frame.attrs["marker"] = labels[index]
-    return frame
+    return text_marker_frame(times, positions, [row[0] for row in rows], labels[index], source, units, up,
+                             forward)
 
 
 def _cell(value: float) -> str:

@@ -25,33 +25,10 @@ import pandas as pd
 
 from cpnet_lab.errors import RecordingError
 from cpnet_lab.recordings.mocap import (DEFAULT_FORWARD, DEFAULT_UP, choose_marker, header_units, kinect_from_lab,
-                                        lab_frame, number_cell)
+                                        number_cell, text_marker_frame)
 from cpnet_lab.recordings.tidy import read_text, shown
 
-__all__ = ["VICON_SECTIONS", "looks_like_vicon_csv", "read_vicon_csv"]
-
-#: First cells of the section lines of a Nexus CSV export.
-VICON_SECTIONS = ("Trajectories", "Devices", "Model Outputs", "Joints", "Segments")
-
-
-def looks_like_vicon_csv(first_line: str) -> bool:
-    """Whether a file's first line opens a Nexus CSV section (``Trajectories``, ``Devices``, ...).
-
-    Parameters
-    ----------
-    first_line : str
-
-    Returns
-    -------
-    bool
-
-    Examples
-    --------
-    >>> looks_like_vicon_csv("Trajectories,,,,"), looks_like_vicon_csv("t,x,y,z")
-    (True, False)
-    """
-    return first_line.lstrip("\ufeff").split(",", 1)[0].strip() in VICON_SECTIONS
-
+__all__ = ["read_vicon_csv"]
 
 def read_vicon_csv(path, marker: str | None = None, up: str = DEFAULT_UP, forward: str = DEFAULT_FORWARD,
                    units: str | None = None) -> pd.DataFrame:
@@ -147,12 +124,5 @@ def read_vicon_csv(path, marker: str | None = None, up: str = DEFAULT_UP, forwar
     if k == len(table) - 1 and not ends_cleanly and len(table[k]) < len(names):
         raise RecordingError(f"{source}: truncated: the last row (line {k + 1}) stops after "
                              f"{len(table[k])} of {len(names)} cells")
-    seen = np.isfinite(positions)
-    partial = seen.any(axis=1) & ~seen.all(axis=1)
-    if np.any(partial):
-        i = int(np.argmax(partial))
-        raise RecordingError(f"{source}: line {body[i] + 1}: marker {label!r} has some of X, Y, Z empty; a "
-                             "frame is either seen (three numbers) or unseen (three empty cells)")
-    frame = lab_frame((frames - frames[0]) / rate, positions, seen.all(axis=1), source, units, up, forward)
-    frame.attrs["marker"] = label
-    return frame
+    return text_marker_frame((frames - frames[0]) / rate, positions, [k + 1 for k in body], label, source, units,
+                             up, forward)

@@ -248,14 +248,10 @@ def render(counts: EvidenceCounts, alpha1: float, alpha2: float, figure=None, **
 
     Parameters
     ----------
-    counts : EvidenceCounts
-        Counts of the database (computed once, reused on every update).
-    alpha1, alpha2 : float
-        Thresholds in [0, 1]; strings and booleans are refused.
+    counts, alpha1, alpha2, **options
+        As :func:`learned_at`.
     figure : matplotlib.figure.Figure, optional
         A figure from :func:`new_figure` to redraw in place; a new one when None.
-    **options
-        Fields of :class:`cpnet_lab.learning.LearningOptions`.
 
     Returns
     -------

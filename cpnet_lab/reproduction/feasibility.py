@@ -377,11 +377,7 @@ def table2_holds(source, options: LearningOptions | None = None, **overrides) ->
 def learner_windows(source, options: LearningOptions | None = None, **overrides) -> tuple[Window, Window, bool]:
     """What the learner gives over all (alpha1, alpha2), from one scan of the cells.
 
-    Parameters
-    ----------
-    source : sequence of outcomes, PreferenceDatabase or EvidenceCounts
-    options, **overrides
-        Learner options.
+    Takes the arguments of :func:`structure_window`.
 
     Returns
     -------
