@@ -6,6 +6,7 @@ from typing import Sequence
 
 import numpy as np
 
+from cpnet_lab import figures
 from cpnet_lab.arm import forward_kinematics, set_equal_aspect
 from cpnet_lab.errors import PlanningError
 from cpnet_lab.planning.decoding import DecodedPath, check_trajectory_set
@@ -65,11 +66,13 @@ def plot_fig7(smoothest: JerkDecoding, trajectories, names: Sequence[str] | None
     ax = fig.add_axes((0.0, 0.04, 0.42, 0.94), projection="3d")
     ax.view_init(elev=20, azim=-125)
     profile = fig.add_axes((0.62, 0.11, 0.36, 0.8))
-    # every colour of tab20 but its two oranges, so only the optimum is orange
-    palette = [plt.cm.tab20(i) for i in range(20) if i not in (2, 3)]
+    # every colour of tab20 but its two oranges, so only the optimum is orange (the rank-weighted
+    # decoding purple); more reaches than that get hues of the wheel away from both
+    palette = ([plt.cm.tab20(i) for i in range(20) if i not in (2, 3)] if len(names) <= 18 else
+               figures.reach_palette(len(names), avoid=("tab:orange", "tab:purple")))
     index = np.arange(array.shape[1])
     for k in _natural_order(names):
-        colour = palette[(2 * k) % len(palette) if len(names) <= 9 else k % len(palette)]
+        colour = palette[(2 * k) % len(palette) if len(names) <= 9 else k]
         p = array[k] @ rotation.T
         ax.plot(p[:, 0], p[:, 1], p[:, 2], linestyle="--", linewidth=0.9, marker=".", markersize=3,
                 alpha=0.8, color=colour, label=names[k])

@@ -20,6 +20,8 @@ import textwrap
 
 import numpy as np
 
+from cpnet_lab.figures import reach_palette
+
 __all__ = ["FIGURES", "reach_palette", "plot_study_phase_map", "plot_real_trial", "figure_set", "write_png"]
 
 #: File stem → what the figure shows (the order of the report).
@@ -31,45 +33,6 @@ FIGURES = {
     "joint_trajectories": "The decoded optimum replayed on the KR210 (closed-form IK) and on the human arm",
     "alpha_phase_map": "Which structure Alg. 2 learns over (α1, α2); the study's thresholds starred",
 }
-
-
-def reach_palette(n: int) -> list:
-    """``n`` distinct colours, one per reach: matplotlib's ten-colour cycle up to ten reaches; beyond
-    that ``n`` hues evenly spaced round the colour wheel, taken in strides so that reaches next to
-    each other in a legend get far-apart hues, at three lightnesses in turn.  No two reaches share a
-    colour (the ten-colour cycle gives the 11th reach the 1st one's blue).
-
-    Parameters
-    ----------
-    n : int
-        Number of reaches, >= 0.
-
-    Returns
-    -------
-    list of str
-        Hex colours ``#rrggbb``.
-
-    Examples
-    --------
-    >>> reach_palette(2)
-    ['#1f77b4', '#ff7f0e']
-    >>> len(set(reach_palette(11))), len(set(reach_palette(200)))
-    (11, 200)
-    """
-    import colorsys
-    import math
-
-    from matplotlib.colors import to_hex
-
-    from cpnet_lab._checks import as_count
-
-    n = as_count(n, "n (number of reaches)")
-    if n <= 10:
-        import matplotlib.pyplot as plt
-
-        return [to_hex(plt.cm.tab10(k)) for k in range(n)]
-    step = next(s for s in range(max(2, round(0.382 * n)), n) if math.gcd(s, n) == 1)
-    return [to_hex(colorsys.hls_to_rgb(k * step % n / n, (0.36, 0.52, 0.44)[k % 3], 0.8)) for k in range(n)]
 
 
 def _in_palette(n: int):

@@ -524,6 +524,24 @@ def test_fig7_z_label_upright_and_ticks_thinned(recordings):
     plt.close("all")
 
 
+@pytest.mark.parametrize("copies", [1, 2, 4])
+def test_fig7_gives_every_recording_its_own_colour_and_none_the_optimum_s(recordings, copies):
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import to_hex
+    from cpnet_lab.planning import plot_fig7
+
+    trajectories, ranks = recordings
+    many = np.concatenate([trajectories] * copies)              # up to 18 in tab20, more on the wheel
+    decoded = decode_outcome("000001111", trajectories, ranks, rate=100.0)
+    fig = plot_fig7(decode_minimum_jerk("000001111", decoded.points[-1], rate=100.0), many)
+    dashed = [to_hex(line.get_color()) for line in fig.axes[0].get_lines() if line.get_linestyle() == "--"]
+    assert len(dashed) == len(many) == len(set(dashed))
+    assert to_hex("tab:orange") not in dashed
+    if len(many) > 18:                                         # the wheel keeps away from both decodings' hues
+        assert to_hex("tab:purple") not in dashed
+    plt.close("all")
+
+
 # --- minimum-jerk decoding, human-likeness and clean replays ---------------------------------------
 
 from fractions import Fraction                                                    # noqa: E402
