@@ -5,7 +5,7 @@ flowing one way (no stage imports a later one)::
 
     arm -> recordings -> synthetic -> cpnet -> learning -> reproduction -> planning -> validation -> study
 
-over a small support layer: :mod:`~cpnet_lab.paths`, :mod:`~cpnet_lab.figures`,
+over a small support layer: :mod:`~cpnet_lab.paths`, :mod:`~cpnet_lab.figures`, :mod:`~cpnet_lab.colours`,
 :mod:`~cpnet_lab.rng`, :mod:`~cpnet_lab.errors`, :mod:`~cpnet_lab.errata`,
 :mod:`~cpnet_lab.series` and :mod:`~cpnet_lab.notebook_conventions`.
 

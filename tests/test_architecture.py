@@ -12,7 +12,7 @@ import pytest
 import cpnet_lab
 
 PACKAGE = Path(cpnet_lab.__file__).parent
-SUPPORT = {"paths", "figures", "artifacts", "rng", "errors", "errata", "series", "notebook_conventions", "_checks",
+SUPPORT = {"paths", "figures", "artifacts", "rng", "errors", "errata", "series", "notebook_conventions", "colours", "_checks",
            "__main__"}
 MAX_LINES = 700
 SUPPORT |= {"book", "book_pages", "book_check"}           # make book: the series as a static book

@@ -6,7 +6,7 @@ from typing import Sequence
 
 import numpy as np
 
-from cpnet_lab import figures
+from cpnet_lab.colours import reach_palette
 from cpnet_lab.arm import forward_kinematics, set_equal_aspect
 from cpnet_lab.errors import PlanningError
 from cpnet_lab.planning.decoding import DecodedPath, check_trajectory_set
@@ -69,7 +69,7 @@ def plot_fig7(smoothest: JerkDecoding, trajectories, names: Sequence[str] | None
     # every colour of tab20 but its two oranges, so only the optimum is orange (the rank-weighted
     # decoding purple); more reaches than that get hues of the wheel away from both
     palette = ([plt.cm.tab20(i) for i in range(20) if i not in (2, 3)] if len(names) <= 18 else
-               figures.reach_palette(len(names), avoid=("tab:orange", "tab:purple")))
+               reach_palette(len(names), avoid=("tab:orange", "tab:purple")))
     index = np.arange(array.shape[1])
     for k in _natural_order(names):
         colour = palette[(2 * k) % len(palette) if len(names) <= 9 else k]

@@ -20,7 +20,7 @@ import textwrap
 
 import numpy as np
 
-from cpnet_lab.figures import reach_palette
+from cpnet_lab.colours import reach_palette
 
 __all__ = ["FIGURES", "reach_palette", "plot_study_phase_map", "plot_real_trial", "figure_set", "write_png"]
 
