@@ -15,12 +15,14 @@ Conventions (see README.md, "Writing a notebook"):
 * code imports from ``cpnet_lab`` and defines no functions or classes
   (logic lives in the package), never edits ``sys.path`` and never spells a
   relative data path such as ``"../data"``;
+* imports follow :data:`IMPORT_CONVENTION` (checked by :func:`import_problems`);
 * the last Markdown cell holds a summary and "Things to try".
 """
 
 from __future__ import annotations
 
 import ast
+import functools
 import json
 import re
 import sys
@@ -28,8 +30,8 @@ from pathlib import Path
 
 from cpnet_lab.errors import NotebookError
 
-__all__ = ["check_notebook", "parameters_source", "parameter_defaults", "strip_before_save",
-           "STORED_METADATA", "main"]
+__all__ = ["check_notebook", "import_problems", "parameters_source", "parameter_defaults",
+           "strip_before_save", "IMPORT_CONVENTION", "STORED_METADATA", "main"]
 
 #: The notebook-level metadata every notebook of the series is stored with.
 STORED_METADATA = {
@@ -38,6 +40,214 @@ STORED_METADATA = {
 }
 
 _RELATIVE_PATH = re.compile(r"""["']\.\.?/""")
+
+#: How every notebook of the series imports (README.md, "Conventions"); :func:`import_problems` checks it.
+IMPORT_CONVENTION = """\
+1. The first code cell is the one tagged `parameters`; the code cell right after it is the imports
+   cell. Every import of the notebook is there, before any other statement of that cell, and in
+   this order: other libraries (standard library, third party), then `import cpnet_lab` (the front
+   door), then a single `from cpnet_lab import <modules>` line (modules in alphabetical order), then,
+   only for a module its stage package does not import (the `widgets` modules, which load
+   ipywidgets), `from cpnet_lab.<stage> import <module>`.
+2. From cpnet_lab a notebook binds modules only, never a function, class or constant, and no
+   aliases: the support layer (`errata`, `figures`, `paths`, `series`, ...) and the stage packages
+   (`arm`, `recordings`, `learning`, `reproduction`, `planning`, `validation`, `study`, ...).
+   Calls are qualified: `recordings.point_profile(...)`, `reproduction.database()`.
+3. A name the front door offers (`cpnet_lab.__all__`) is called through it: `cpnet_lab.encode`,
+   `cpnet_lab.reproduce_paper`, `cpnet_lab.KR210`, never `recordings.encode`.
+4. Any other name comes from the module bound for it and is one that module exports (its
+   `__all__`): `validation.curve_verdict`, not `validation.curves.curve_verdict`.
+5. No bound module is left unused or rebound by an assignment.
+"""
+
+_PACKAGE_DIR = Path(__file__).resolve().parent
+
+
+def _module_file(dotted: str):
+    """The source file of ``cpnet_lab.<dotted>`` (a package's ``__init__.py``), or None."""
+    if not dotted or any(not part.isidentifier() or part.startswith("_") for part in dotted.split(".")):
+        return None
+    base = _PACKAGE_DIR.joinpath(*dotted.split("."))
+    for candidate in (base / "__init__.py", base.with_suffix(".py")):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+@functools.lru_cache(maxsize=None)
+def _module_tree(dotted: str):
+    return ast.parse(_module_file(dotted).read_text(encoding="utf-8"))
+
+
+@functools.lru_cache(maxsize=None)
+def _exports(dotted: str):
+    """The literal ``__all__`` of ``cpnet_lab.<dotted>``, read without importing it (None if it has none)."""
+    for node in _module_tree(dotted).body:
+        if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == "__all__"
+                                                for t in node.targets):
+            try:
+                return frozenset(ast.literal_eval(node.value))
+            except ValueError as exc:
+                raise NotebookError(f"cpnet_lab.{dotted}.__all__ is not a literal list") from exc
+    return None
+
+
+@functools.lru_cache(maxsize=None)
+def _package_binds(stage: str) -> frozenset:
+    """The names the stage package's ``__init__`` imports from its own modules."""
+    names = set()
+    for node in _module_tree(stage).body:
+        if isinstance(node, ast.ImportFrom) and node.module == f"cpnet_lab.{stage}":
+            names.update(alias.asname or alias.name for alias in node.names)
+    return frozenset(names)
+
+
+def _front_door():
+    import cpnet_lab
+
+    return frozenset(cpnet_lab._FRONT_DOOR), frozenset(cpnet_lab.__all__)
+
+
+def _is_cpnet_lab(module) -> bool:
+    return module is not None and (module == "cpnet_lab" or module.startswith("cpnet_lab."))
+
+
+def import_problems(sources: list[str], parameters_index: int | None = None) -> list[str]:
+    """What breaks :data:`IMPORT_CONVENTION` in a notebook's code cells (empty if nothing).
+
+    Parameters
+    ----------
+    sources : list of str
+        The source of each code cell, in order (IPython magics allowed).
+    parameters_index : int, optional
+        Position in ``sources`` of the cell tagged ``parameters`` (None: there is none).
+
+    Returns
+    -------
+    list of str
+
+    Examples
+    --------
+    >>> good = ["SEED = 1", "import numpy as np\\n\\nimport cpnet_lab\\nfrom cpnet_lab import errata",
+    ...         "errata.table('learning')\\ncpnet_lab.learn_cpnet"]
+    >>> import_problems(good, 0)
+    []
+    >>> import_problems(["SEED = 1", "from cpnet_lab.recordings import encode", "encode"], 0)
+    ['imports cell: `from cpnet_lab.recordings import encode` binds a name, not a module: \
+write `import cpnet_lab` and call `cpnet_lab.encode`']
+    """
+    front_door, front_all = _front_door()
+    problems: list[str] = []
+    trees = []
+    for source in sources:
+        try:
+            trees.append(ast.parse(_python_only(source)))
+        except SyntaxError:
+            trees.append(None)               # reported by check_notebook
+    if parameters_index is not None and parameters_index != 0:
+        problems.append("the parameters cell is not the first code cell")
+    if len(trees) < 2 or trees[1] is None:
+        return problems + ["no imports cell: the code cell after the parameters cell holds the imports"]
+    for i, tree in enumerate(trees):
+        if tree is None or i == 1:
+            continue
+        lines = [node.lineno for node in ast.walk(tree) if isinstance(node, (ast.Import, ast.ImportFrom))]
+        if lines:
+            problems.append(f"code cell {i} imports (line {', '.join(map(str, sorted(lines)))}): every import "
+                            "goes in the imports cell, the code cell after the parameters cell")
+    body = trees[1].body
+    leading = 0
+    while leading < len(body) and isinstance(body[leading], (ast.Import, ast.ImportFrom)):
+        leading += 1
+    for node in body[leading:]:
+        for inner in ast.walk(node):
+            if isinstance(inner, (ast.Import, ast.ImportFrom)):
+                problems.append(f"imports cell: the import on line {inner.lineno} comes after other code; "
+                                "imports come first")
+    bound: dict[str, str] = {}               # name in the notebook -> module under cpnet_lab ("" for cpnet_lab)
+    rank, from_lines = 0, 0
+    for node in body[:leading]:
+        text = ast.unparse(node)
+        if isinstance(node, ast.Import):
+            mine = [a for a in node.names if _is_cpnet_lab(a.name)]
+            if not mine:
+                kind = 0
+            elif len(node.names) == 1 and node.names[0].name == "cpnet_lab" and node.names[0].asname is None:
+                kind, bound["cpnet_lab"] = 1, ""
+            else:
+                problems.append(f"imports cell: `{text}`: write `import cpnet_lab` (the front door) and "
+                                "`from cpnet_lab import <module>`, with no alias")
+                continue
+        elif node.level or not _is_cpnet_lab(node.module):
+            kind = 0
+        elif node.module == "cpnet_lab":
+            kind, from_lines = 2, from_lines + 1
+            names = [a.name for a in node.names]
+            if names != sorted(names):
+                problems.append(f"imports cell: `{text}`: list the modules in alphabetical order")
+            for alias in node.names:
+                if alias.asname is not None:
+                    problems.append(f"imports cell: `{text}`: no alias (`as {alias.asname}`)")
+                if _module_file(alias.name) is None:
+                    hint = (f"call `cpnet_lab.{alias.name}`" if alias.name in front_door
+                            else "bind the module that exports it and qualify the call")
+                    problems.append(f"imports cell: `{text}` binds {alias.name!r}, not a module: {hint}")
+                else:
+                    bound[alias.asname or alias.name] = alias.name
+        else:
+            kind = 3
+            stage = node.module.split(".", 1)[1]
+            package = _module_file(stage)
+            if "." in stage or package is None or package.name != "__init__.py":
+                problems.append(f"imports cell: `{text}`: import from `cpnet_lab` or from a stage package "
+                                "(`from cpnet_lab.<stage> import <module>`) only")
+                continue
+            for alias in node.names:
+                dotted = f"{stage}.{alias.name}"
+                if _module_file(dotted) is None:
+                    hint = (f"write `import cpnet_lab` and call `cpnet_lab.{alias.name}`" if alias.name in front_door
+                            else f"bind `{stage}` with `from cpnet_lab import {stage}` and call `{stage}.{alias.name}`")
+                    problems.append(f"imports cell: `{text}` binds a name, not a module: {hint}")
+                elif alias.name in _package_binds(stage):
+                    problems.append(f"imports cell: `{text}`: cpnet_lab.{stage} already imports "
+                                    f"{alias.name!r}; bind `{stage}` and call what it exports")
+                elif alias.asname is not None:
+                    problems.append(f"imports cell: `{text}`: no alias (`as {alias.asname}`)")
+                else:
+                    bound[alias.name] = dotted
+        if kind < rank:
+            problems.append(f"imports cell: `{text}` is out of order: other libraries, then `import cpnet_lab`, "
+                            "then `from cpnet_lab import <modules>`, then `from cpnet_lab.<stage> import <module>`")
+        rank = max(rank, kind)
+    if from_lines > 1:
+        problems.append(f"imports cell: {from_lines} `from cpnet_lab import ...` lines; make them one line")
+    used: set[str] = set()
+    for i, tree in enumerate(trees):
+        if tree is None:
+            continue
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Name):
+                if isinstance(node.ctx, ast.Load):
+                    used.add(node.id)
+                elif node.id in bound:
+                    problems.append(f"code cell {i} rebinds {node.id!r}, a module of cpnet_lab")
+            elif (isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name)
+                  and node.value.id in bound and not node.attr.startswith("__")):
+                owner, name = node.value.id, node.attr
+                if owner == "cpnet_lab":
+                    if name not in front_all:
+                        problems.append(f"code cell {i}: `cpnet_lab.{name}` is not on the front door "
+                                        "(`cpnet_lab.__all__`): bind its module with `from cpnet_lab import ...`")
+                elif name in front_door:
+                    problems.append(f"code cell {i}: call `cpnet_lab.{name}`, the front door, "
+                                    f"not `{owner}.{name}`")
+                elif _exports(bound[owner]) is not None and name not in _exports(bound[owner]):
+                    problems.append(f"code cell {i}: `{owner}.{name}` is not exported by "
+                                    f"cpnet_lab.{bound[owner]} (its `__all__`)")
+    for name in bound:
+        if name not in used:
+            problems.append(f"imports cell binds {name!r} but no code uses it")
+    return problems
 
 
 def _source(cell) -> str:
@@ -179,6 +389,8 @@ def check_notebook(path: Path) -> list[str]:
         for node in ast.walk(tree):
             if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
                 problems.append(f"code cell {i} defines {node.name!r}: move logic into cpnet_lab")
+    parameters_at = [i for i, c in enumerate(code_cells) if _is_parameters(c)]
+    problems += import_problems([_source(c) for c in code_cells], parameters_at[0] if parameters_at else None)
     last_md = [c for c in cells if c.get("cell_type") == "markdown"]
     if not last_md or not re.search(r"things to try", _source(last_md[-1]), re.IGNORECASE):
         problems.append("last Markdown cell has no 'Things to try'")

@@ -24,6 +24,6 @@ from cpnet_lab.arm.closed_form import BRANCH_NAMES, KR210IKResult, kr210_ik, kr2
 from cpnet_lab.arm.drawing import new_3d_axes, draw_arm, draw_dh_frames, draw_workspace, set_equal_aspect
 
 __all__ = ['HUMAN_ARM', 'KR210', 'DHTable', 'forward_kinematics', 'dh_transform',
-    'geometric_jacobian', 'manipulability', 'sample_workspace', 'build_model', 'solve_ik',
-    'solve_ik_kr210', 'kr210_ik', 'BRANCH_NAMES', 'minimum_jerk_progress', 'minimum_jerk_spline',
+    'geometric_jacobian', 'manipulability', 'sample_workspace', 'build_model', 'pinocchio_agreement', 'solve_ik',
+    'solve_ik_kr210', 'kr210_ik', 'kr210_ik_branches', 'BRANCH_NAMES', 'minimum_jerk_progress', 'minimum_jerk_spline',
     'new_3d_axes', 'draw_arm', 'draw_dh_frames', 'draw_workspace', 'set_equal_aspect']

@@ -12,7 +12,7 @@ from cpnet_lab.reproduction.dataset import (
     TABLE1_OUTCOMES, TABLE1_PAIRS, FIG4, FIG6_PARENTS, TABLE2_ROWS, PAPER_OPTIMUM, OUTCOMES, NAMES,
     SCORES, JUDGMENTS, ALPHA1, ALPHA2, SEARCH_SEED, SUBJECT, database, orders_hold, reproduction_window,
     reproduction_distance, Window, Check, check_reproduction, SearchResult, search_dataset, Subject,
-    human_likeness, summarise, subject_targets,
+    human_likeness, summarise, subject_targets, RANKING_ALPHA1, RANKING_ALPHA2,
 )
 from cpnet_lab.reproduction import sources
 from cpnet_lab.reproduction.sources import (
@@ -32,7 +32,8 @@ from cpnet_lab.reproduction.plots import plot_alpha_phase_map, plot_table2
 
 
 __all__ = ['reproduce_paper', 'Reproduction', 'SOURCES', 'load_data', 'DataSet',
-    'recorded_trajectories', 'RecordedSet', 'database', 'ALPHA1', 'ALPHA2', 'PAPER_OPTIMUM',
+    'recorded_trajectories', 'RecordedSet', 'database', 'ALPHA1', 'ALPHA2', 'RANKING_ALPHA1', 'RANKING_ALPHA2',
+    'SUBJECT', 'PAPER_OPTIMUM',
     'FIG6_PARENTS', 'TABLE2_ROWS', 'check_reproduction', 'reproduction_window', 'human_likeness',
     'subject_targets', 'phase_map', 'options_table', 'options_summary', 'table2_comparison',
     'plot_alpha_phase_map', 'plot_table2']

@@ -3,7 +3,9 @@
 Modules: :mod:`~cpnet_lab.study.folder` (the study folder: ``study.toml``, ``recordings/``,
 ``judgments/``), :mod:`~cpnet_lab.study.run` (:func:`run_study`, the whole chain),
 :mod:`~cpnet_lab.study.output` (the output folder, its manifest and files),
-:mod:`~cpnet_lab.study.report` (``report.md``) and :mod:`~cpnet_lab.study.plots` (the figures).
+:mod:`~cpnet_lab.study.report` (``report.md``) and :mod:`~cpnet_lab.study.plots` (the figures);
+:mod:`~cpnet_lab.study.judging` (the pair schedule and the judgments file) for a person who judges
+in JupyterLab, with the widget of :mod:`~cpnet_lab.study.widgets`, imported on its own.
 The command line is ``python -m cpnet_lab study DIR``.
 
 Examples
@@ -15,18 +17,22 @@ Examples
 
 from __future__ import annotations
 
-from cpnet_lab.study import folder, run, output, report
+from cpnet_lab.study import folder, run, output, report, judging, plots
 from cpnet_lab.study.folder import (
     CONFIG_FILE, RECORDINGS_DIR, JUDGMENTS_DIR, CONFIG_KEYS, StudyConfig, read_config, list_recordings, read_judges,
+    reader_options,
 )
 from cpnet_lab.study.run import (
     StudyResult, run_study, process_reaches, pool_judgments, intransitive_triples, alpha_range,
 )
 from cpnet_lab.study.output import MANIFEST, RESULT_FILES, check_out
+from cpnet_lab.study.judging import JudgmentsFile, judgments_asked, reach_names, working_copy
+from cpnet_lab.study.plots import FIGURES, plot_real_trial
 
 __all__ = [
     "folder", "run", "output", "report",
     "CONFIG_FILE", "RECORDINGS_DIR", "JUDGMENTS_DIR", "CONFIG_KEYS", "StudyConfig", "read_config",
-    "list_recordings", "read_judges", "StudyResult", "run_study", "process_reaches", "pool_judgments",
+    "list_recordings", "read_judges", "reader_options", "StudyResult", "run_study", "process_reaches", "pool_judgments",
     "intransitive_triples", "alpha_range", "MANIFEST", "RESULT_FILES", "check_out",
+    "JudgmentsFile", "judgments_asked", "reach_names", "working_copy", "FIGURES", "plot_real_trial",
 ]
