@@ -50,3 +50,16 @@ def time_limit():
     yield
     signal.alarm(0)
     signal.signal(signal.SIGALRM, previous)
+
+
+@pytest.fixture
+def fake_venv(tmp_path):
+    """A venv whose ``python`` and ``jupyter`` only print the matplotlib backend they were given and their
+    arguments (what a Makefile target would run, without running it)."""
+    bin_dir = tmp_path / "venv" / "bin"
+    bin_dir.mkdir(parents=True)
+    for tool in ("python", "jupyter"):
+        script = bin_dir / tool
+        script.write_text('#!/bin/sh\necho "MPLBACKEND=${MPLBACKEND:-unset} $*"\n')
+        script.chmod(0o755)
+    return tmp_path / "venv"

@@ -164,22 +164,17 @@ def test_rank_outcomes_is_a_linear_extension(net):
             assert place[better] < place[worse]
 
 
+@pytest.mark.parametrize("form", ["json", "xml"])
 @SETTINGS
-@given(acyclic_nets(max_variables=4))
-def test_json_round_trip(tmp_path_factory, net):
-    path = tmp_path_factory.mktemp("json") / "net.json"
-    back = CPNet.read_json(net.write_json(path))
+@given(net=acyclic_nets(max_variables=4))
+def test_file_round_trip(tmp_path_factory, form, net):
+    path = tmp_path_factory.mktemp(form) / f"net.{form}"
+    write, read = getattr(net, f"write_{form}"), getattr(CPNet, f"read_{form}")
+    back = read(write(path))
     assert back == net and back.to_dict() == net.to_dict()
-    for v in net.variables:
-        assert [type(x) for x in back.domains[v]] == [type(x) for x in net.domains[v]]
-
-
-@SETTINGS
-@given(acyclic_nets(max_variables=4))
-def test_xml_round_trip(tmp_path_factory, net):
-    path = tmp_path_factory.mktemp("xml") / "net.xml"
-    back = CPNet.read_xml(net.write_xml(path))
-    assert back == net and back.to_dict() == net.to_dict()
+    if form == "json":                                  # JSON keeps the domain values' types
+        for v in net.variables:
+            assert [type(x) for x in back.domains[v]] == [type(x) for x in net.domains[v]]
 
 
 @settings(max_examples=25, deadline=None)

@@ -279,17 +279,6 @@ def test_check_reports_missing_pages(tmp_path):
 
 
 # ------------------------------------------------------------------ Makefile and pins
-def _fake_venv(tmp_path):
-    """A venv whose python and jupyter only print the matplotlib backend and their arguments."""
-    bin_dir = tmp_path / "venv" / "bin"
-    bin_dir.mkdir(parents=True)
-    for tool in ("python", "jupyter"):
-        script = bin_dir / tool
-        script.write_text('#!/bin/sh\necho "MPLBACKEND=${MPLBACKEND:-unset} $*"\n')
-        script.chmod(0o755)
-    return tmp_path / "venv"
-
-
 def _make(target, venv):
     environment = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
     environment.update(GIT_DIR="/nonexistent")
@@ -300,8 +289,8 @@ def _make(target, venv):
     return done.stdout
 
 
-def test_make_reproduce_and_book_run_the_inline_backend_and_install_the_extra(tmp_path):
-    venv = _fake_venv(tmp_path)
+def test_make_reproduce_and_book_run_the_inline_backend_and_install_the_extra(fake_venv):
+    venv = fake_venv
     inline = "MPLBACKEND=module://matplotlib_inline.backend_inline"
     assert f"{inline} nbconvert --to notebook --execute" in _make("reproduce", venv)
     out = _make("book", venv)

@@ -185,17 +185,6 @@ def test_papermill_run_at_other_thresholds_leaves_figures_unchanged(tmp_path):
 
 
 # ------------------------------------------------------------------ Makefile: backends, filter
-def _fake_venv(tmp_path):
-    """A venv whose python and jupyter only print the matplotlib backend they were given."""
-    bin_dir = tmp_path / "venv" / "bin"
-    bin_dir.mkdir(parents=True)
-    for tool in ("python", "jupyter"):
-        script = bin_dir / tool
-        script.write_text('#!/bin/sh\necho "MPLBACKEND=${MPLBACKEND:-unset} $*"\n')
-        script.chmod(0o755)
-    return tmp_path / "venv"
-
-
 def _make(target, venv, **env):
     import os
     import subprocess
@@ -209,20 +198,20 @@ def _make(target, venv, **env):
     return done.stdout
 
 
-def test_make_lab_kernels_get_the_inline_backend_and_the_save_hook(tmp_path):
-    out = _make("lab", _fake_venv(tmp_path), MPLBACKEND="Agg")
+def test_make_lab_kernels_get_the_inline_backend_and_the_save_hook(fake_venv):
+    out = _make("lab", fake_venv, MPLBACKEND="Agg")
     assert "MPLBACKEND=module://matplotlib_inline.backend_inline" in out
     assert "pre_save_hook=cpnet_lab.notebook_conventions.strip_before_save" in out
 
 
-def test_agg_only_for_runs_nobody_looks_at(tmp_path):
-    venv = _fake_venv(tmp_path)
+def test_agg_only_for_runs_nobody_looks_at(fake_venv):
+    venv = fake_venv
     assert "MPLBACKEND=Agg" in _make("unit", venv)
     assert "MPLBACKEND=Agg" in _make("notebooks", venv)
 
 
-def test_make_test_says_why_browser_tests_are_skipped(tmp_path):
-    out = _make("browser-notice", _fake_venv(tmp_path), CHROMIUM=str(tmp_path / "no-chromium"))
+def test_make_test_says_why_browser_tests_are_skipped(tmp_path, fake_venv):
+    out = _make("browser-notice", fake_venv, CHROMIUM=str(tmp_path / "no-chromium"))
     assert "Browser tests SKIPPED" in out and "no Chromium" in out and "make browser-test" in out
 
 
