@@ -199,9 +199,13 @@ figures: $(STAMP)
 	    for line in ''.join(out['text']).splitlines() if line.startswith('saved ')]" \
 	    build/figures/04_cpnet_structure_learning$(if $(ALPHA1),_a1-$(ALPHA1))$(if $(ALPHA2),_a2-$(ALPHA2)).ipynb
 
+# Every benchmark runs, whatever the others report; a script exits non-zero when it misses a goal
+# (speed or accuracy, recorded as MISSED in RESULTS.md) or fails, and make bench then lists them and fails.
 bench: $(STAMP)
-	@set -e; for script in $(sort $(wildcard benchmarks/bench_*.py)); do \
-	    echo "== $$script"; $(BIN)/python $$script; done
+	@missed=""; for script in $(sort $(wildcard benchmarks/bench_*.py)); do \
+	    echo "== $$script"; $(BIN)/python $$script || missed="$$missed $$(basename $$script)"; done; \
+	    if [ -n "$$missed" ]; then echo "make bench: goal missed or failure in:$$missed (see benchmarks/RESULTS.md)"; exit 1; fi; \
+	    echo "make bench: every benchmark met its goals"
 
 raw-data: $(STAMP)
 	$(BIN)/python scripts/make_raw_data.py

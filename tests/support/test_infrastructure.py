@@ -210,6 +210,22 @@ def test_agg_only_for_runs_nobody_looks_at(fake_venv):
     assert "MPLBACKEND=Agg" in _make("notebooks", venv)
 
 
+def test_make_bench_runs_every_benchmark_and_names_the_ones_that_missed(fake_venv):
+    import os
+    import subprocess
+
+    python = fake_venv / "bin" / "python"                      # a benchmark "misses" when its name says so
+    python.write_text('#!/bin/sh\necho "ran $1"\ncase "$1" in *bench_ik*|*bench_decode*) exit 1;; esac\n')
+    environment = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
+    done = subprocess.run(["make", "-s", "--no-print-directory", "bench", f"VENV={fake_venv}", "STAMP="],
+                          cwd=paths.project_root(), env=environment, capture_output=True, text=True, timeout=60)
+    scripts = sorted(p.relative_to(paths.project_root()).as_posix()
+                     for p in (paths.project_root() / "benchmarks").glob("bench_*.py"))
+    assert [line[4:] for line in done.stdout.splitlines() if line.startswith("ran ")] == scripts
+    assert done.returncode != 0
+    assert "goal missed or failure in: bench_decode.py bench_ik.py" in done.stdout
+
+
 def test_make_test_says_why_browser_tests_are_skipped(tmp_path, fake_venv):
     out = _make("browser-notice", fake_venv, CHROMIUM=str(tmp_path / "no-chromium"))
     assert "Browser tests SKIPPED" in out and "no Chromium" in out and "make browser-test" in out
