@@ -25,6 +25,7 @@ from cpnet_lab.recordings import encoding
 from cpnet_lab.recordings import preprocessing
 from cpnet_lab.recordings import readers as recording
 from cpnet_lab.recordings import segmentation
+from cpnet_lab.synthetic.edges import EdgeFamily, detect_edges, inside_speed, speed_operator
 from cpnet_lab.synthetic.grid import FULL_GRID, margin_under
 from cpnet_lab.synthetic.sensor import DEFAULT_TARGET, FPS, KinectPlacement, _arm_lengths, rest_wrist
 
@@ -390,15 +391,18 @@ def plan_reach(pattern, target=DEFAULT_TARGET, duration: float = 3.2, rest_befor
     directions = np.where(radial[:, None] > 1e-3, natural / np.maximum(radial, 1e-12)[:, None],
                           (direction + side) / np.linalg.norm(direction + side))
     band = sorted({o["speed_threshold"] for o in robust_grid if "speed_threshold" in o})
-    best = None
+    radius = options.get("smoothing_radius", _SEGMENT_DEFAULTS["smoothing_radius"])
+    operator = speed_operator(times, radius)
+    best, order = None, list(range(len(robust_grid)))
     for profile, margins in _candidates(bits, margin, edge_profiles, submovements):
         found = _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame, directions,
                             (fractions + want * margins / 10) * length, goal, d0, want, fractions, margins,
-                            placement, options, iterations, band)
+                            placement, options, iterations, band, operator)
         if found is None or found[0] <= 0:
             continue
         clean = _frames_from_positions(times, placement.to_camera(found[3]))
-        robust = min(margin_under(clean, encoding.pattern_to_string(bits), {**options, **o}) for o in robust_grid)
+        robust = _robust_margin(clean, encoding.pattern_to_string(bits), options, robust_grid, order,
+                                None if best is None else best[0])
         if best is None or robust > best[0]:
             best = (robust, *found[1:])
         if robust >= robust_margin:
@@ -411,8 +415,33 @@ def plan_reach(pattern, target=DEFAULT_TARGET, duration: float = 3.2, rest_befor
     return ReachPlan(bits, times, wrist, knots_t, knots_p, clean, start_t, end_t - start_t)
 
 
+#: Tries of the edge bisection detected on :class:`~cpnet_lab.synthetic.edges.EdgeFamily` paths (False:
+#: on the exact paths, each built and segmented in full; the same frames, only slower).
+_FAST_TRIES = True
+
+
+def _robust_margin(clean, code, options, grid, order, floor=None):
+    """``min(margin_under(clean, code, options + o) for o in grid)``, or any value <= ``floor`` once one is found.
+
+    :func:`plan_reach` takes a candidate only if its margin beats ``floor`` (the best so far, which
+    is below the margin that ends the search), so once a setting is at or under it the rest cannot
+    matter. ``order`` (indices into ``grid``) is tried in turn and the setting found lowest moved
+    to its front, where the next candidate's margin is likely lowest too.
+    """
+    lowest, where = float("inf"), None
+    for position, index in enumerate(order):
+        value = margin_under(clean, code, {**options, **grid[index]})
+        if value < lowest:
+            lowest, where = value, position
+        if floor is not None and lowest <= floor:
+            break
+    if where:
+        order.insert(0, order.pop(where))
+    return lowest
+
+
 def _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame, directions, via_r, goal, d0,
-                want, fractions, margins, placement, options, iterations, band=()):
+                want, fractions, margins, placement, options, iterations, band=(), operator=None):
     """Steps 3–4 of :func:`plan_reach` for one edge profile: (score, knots_t, knots_p, wrist, trajectory).
 
     ``profile`` is ``(onset, offset)``, each ``("brisk", edge_speed, lead)`` (a quintic from rest
@@ -446,54 +475,48 @@ def _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame
         return paths[key]
 
     def build_path(on_x, off_x, via_r):
-        via = directions * np.maximum(via_r, 0.0)[:, None]
-        pieces, knots_t, knots_p = [], [], []
-        if sub_on:
-            v_start = onset[1] * (via[1] - via[0]) / (instants[1] - instants[0])
-            t_start, p_start = instants[0], via[0]
-            pieces.append((times <= t_start, piece([t_start - on_x, t_start], [np.zeros(3), p_start],
-                                                   end_velocity=v_start)))
-            body_t, body_p = list(instants), list(via)
-            knots_t += [t_start - on_x]
-            knots_p += [np.zeros(3)]
-        else:
-            edge_speed, lead = onset[1], onset[2]
-            v_start = edge_speed * directions[0]
-            t_start, p_start = start_t + on_x, 0.5 * lead * v_start
-            pieces.append((times <= t_start, piece([t_start - lead, t_start], [np.zeros(3), p_start],
-                                                   end_velocity=v_start)))
-            body_t, body_p = [t_start, *instants], [p_start, *via]
-            knots_t += [t_start - lead]
-            knots_p += [np.zeros(3)]
-        if sub_off:
-            v_end = offset[1] * (via[-1] - via[-2]) / (instants[-1] - instants[-2])
-            t_end = instants[-1]
-            tail = piece([t_end, t_end + off_x], [via[-1], goal], start_velocity=v_end)
-            last_t = t_end + off_x
-        else:
-            edge_speed, lag = offset[1], offset[2]
-            approach = (goal - via[-1]) / max(float(np.linalg.norm(goal - via[-1])), 1e-9)
-            v_end = edge_speed * approach
-            t_end, p_end = end_t + off_x, goal - 0.5 * lag * v_end
-            body_t, body_p = [*body_t, t_end], [*body_p, p_end]
-            tail = piece([t_end, t_end + lag], [p_end, goal], start_velocity=v_end)
-            last_t = t_end + lag
-        body = piece(np.array(body_t), np.vstack(body_p), v_start, v_end)
-        path = np.where(pieces[0][0][:, None], pieces[0][1], np.where((times >= t_end)[:, None], tail, body))
-        knots_t = np.array([*knots_t, *body_t, last_t])
-        knots_p = np.vstack([*knots_p, *body_p, goal])
-        return knots_t, knots_p, _inside_reach(d0 + path)
+        return _build_path(profile, on_x, off_x, via_r, directions, instants, times, start_t, end_t, goal, d0,
+                           piece)
 
     def at(threshold):
         return options if threshold is None else {**options, "speed_threshold": threshold}
 
+    # The bisection's tries only need the detected frame: with one edge moving and the rest fixed
+    # (EdgeFamily) the path and its smoothed speed (the chain's, as one matrix) are cheap; the paths
+    # the planner keeps are built exactly (path_of). A try without a detected run asks the exact path,
+    # whose frame-level segmentation raises the chain's error.
+    if operator is None:
+        operator = speed_operator(times, options.get("smoothing_radius", _SEGMENT_DEFAULTS["smoothing_radius"]))
+    settings = {**_SEGMENT_DEFAULTS, **{k: options[k] for k in _SEGMENT_OPTIONS if k in options}}
+    reach = float(sum(_arm_lengths()))
+    family = {}
+
+    def fast_speed(side, x, other):
+        if family.get("key") != (side, other) or family["via"] is not via_r:
+            family.clear()
+            family.update(key=(side, other), via=via_r, speeds={}, edges=EdgeFamily(
+                side, profile, other, directions * np.maximum(via_r, 0.0)[:, None], instants, start_t, end_t,
+                directions, goal, times))
+        speeds = family["speeds"]
+        if x not in speeds:
+            speeds[x] = inside_speed(operator, d0, family["edges"].path(x), reach)
+        return speeds[x]
+
+    def detected(side, x, threshold):
+        found = None if not _FAST_TRIES else detect_edges(fast_speed(side, x, off_x if side == "onset" else on_x),
+                             settings["speed_threshold"] if threshold is None else threshold,
+                             settings["speed_fraction"], settings["min_moving_frames"])
+        if found is not None:
+            return found
+        _, _, wrist, speed = path_of(*((x, off_x) if side == "onset" else (on_x, x)), via_r)
+        segment = _detected(times, wrist, placement, at(threshold), speed)
+        return segment.start, segment.end
+
     def start_of(x, threshold):
-        _, _, wrist, speed = path_of(x, off_x, via_r)
-        return _detected(times, wrist, placement, at(threshold), speed).start
+        return detected("onset", x, threshold)[0]
 
     def end_of(x, threshold):
-        _, _, wrist, speed = path_of(on_x, x, via_r)
-        return _detected(times, wrist, placement, at(threshold), speed).end
+        return detected("offset", x, threshold)[1]
 
     best = None
     for _ in range(iterations):
@@ -522,6 +545,53 @@ def _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame
         desired = reference + want * margins * reach_len / 10
         via_r = via_r + (desired - achieved)
     return best
+
+
+def _build_path(profile, on_x, off_x, via_r, directions, instants, times, start_t, end_t, goal, d0, piece):
+    """The path of :func:`_plan_edges` for edge values ``on_x``, ``off_x`` and radii ``via_r``: (knots_t, knots_p, wrist).
+
+    ``piece(knot_times, knot_points, start_velocity=None, end_velocity=None)`` gives a minimum-jerk
+    piece at ``times``; see :func:`_plan_edges` for the profiles.
+    """
+    onset, offset = profile
+    sub_on, sub_off = onset[0] == "submovement", offset[0] == "submovement"
+    via = directions * np.maximum(via_r, 0.0)[:, None]
+    pieces, knots_t, knots_p = [], [], []
+    if sub_on:
+        v_start = onset[1] * (via[1] - via[0]) / (instants[1] - instants[0])
+        t_start, p_start = instants[0], via[0]
+        pieces.append((times <= t_start, piece([t_start - on_x, t_start], [np.zeros(3), p_start],
+                                               end_velocity=v_start)))
+        body_t, body_p = list(instants), list(via)
+        knots_t += [t_start - on_x]
+        knots_p += [np.zeros(3)]
+    else:
+        edge_speed, lead = onset[1], onset[2]
+        v_start = edge_speed * directions[0]
+        t_start, p_start = start_t + on_x, 0.5 * lead * v_start
+        pieces.append((times <= t_start, piece([t_start - lead, t_start], [np.zeros(3), p_start],
+                                               end_velocity=v_start)))
+        body_t, body_p = [t_start, *instants], [p_start, *via]
+        knots_t += [t_start - lead]
+        knots_p += [np.zeros(3)]
+    if sub_off:
+        v_end = offset[1] * (via[-1] - via[-2]) / (instants[-1] - instants[-2])
+        t_end = instants[-1]
+        tail = piece([t_end, t_end + off_x], [via[-1], goal], start_velocity=v_end)
+        last_t = t_end + off_x
+    else:
+        edge_speed, lag = offset[1], offset[2]
+        approach = (goal - via[-1]) / max(float(np.linalg.norm(goal - via[-1])), 1e-9)
+        v_end = edge_speed * approach
+        t_end, p_end = end_t + off_x, goal - 0.5 * lag * v_end
+        body_t, body_p = [*body_t, t_end], [*body_p, p_end]
+        tail = piece([t_end, t_end + lag], [p_end, goal], start_velocity=v_end)
+        last_t = t_end + lag
+    body = piece(np.array(body_t), np.vstack(body_p), v_start, v_end)
+    path = np.where(pieces[0][0][:, None], pieces[0][1], np.where((times >= t_end)[:, None], tail, body))
+    knots_t = np.array([*knots_t, *body_t, last_t])
+    knots_p = np.vstack([*knots_p, *body_p, goal])
+    return knots_t, knots_p, _inside_reach(d0 + path)
 
 
 def arm_reachable(wrist, use_ik: bool = True, tolerance: float = 1e-6,
