@@ -76,8 +76,11 @@ def main(argv=None) -> int:
         print(f"{code}: {result['wall']:.2f} s wall, {result['cpu']:.2f} s CPU, {result['attempts']} draw(s)",
               flush=True)
     start = time.perf_counter()
+    # PYTHONPATH: the package of this checkout, as the per-code children use (a script's own directory,
+    # not the checkout, heads its sys.path, so an installed cpnet_lab elsewhere would be timed instead)
     done = subprocess.run([sys.executable, "scripts/make_raw_data.py", "--check"], cwd=ROOT, capture_output=True,
-                          text=True, env={"MPLBACKEND": "Agg", "PYTHONHASHSEED": "0", "PATH": "/usr/bin:/bin"})
+                          text=True, env={"MPLBACKEND": "Agg", "PYTHONHASHSEED": "0", "PATH": "/usr/bin:/bin",
+                                      "PYTHONPATH": str(ROOT)})
     raw_wall = time.perf_counter() - start
     if done.returncode != 0:
         print(done.stdout, done.stderr, file=sys.stderr)

@@ -455,9 +455,8 @@ def _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame
     # the solved-for quantity: onset/offset knot shift (brisk, s) or onset/offset duration (submovement, s)
     on_x, off_x = (0.25 if sub_on else 0.1), (0.25 if sub_off else -0.1)
 
-    # Bisection asks for the same pieces and paths many times (the onset is fixed while the offset is
-    # solved for, and each try is detected at several thresholds): each minimum-jerk piece is
-    # evaluated on the frame times once, each path's smoothed speed computed once.
+    # The exact paths (the ones kept, and a try's fallback) ask for the same pieces again (one edge is
+    # fixed while the other is solved for): each minimum-jerk piece is evaluated on the frame times once.
     evaluated, paths = {}, {}
 
     def piece(knot_times, knot_points, start_velocity=None, end_velocity=None):
@@ -471,7 +470,7 @@ def _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame
         key = (on_x, off_x, np.asarray(via_r, dtype=float).tobytes())
         if key not in paths:
             knots_t, knots_p, wrist = build_path(on_x, off_x, via_r)
-            paths[key] = (knots_t, knots_p, wrist, _plan_speed(times, wrist, placement, options))
+            paths[key] = (knots_t, knots_p, wrist, None)      # speed: _detected computes it if asked
         return paths[key]
 
     def build_path(on_x, off_x, via_r):
