@@ -234,3 +234,32 @@ def test_make_test_says_why_browser_tests_are_skipped(tmp_path, fake_venv):
 def test_gitattributes_names_the_nbstripout_filter():
     text = (paths.project_root() / ".gitattributes").read_text()
     assert "*.ipynb filter=nbstripout" in text
+
+
+def _bench_common():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("bench_common", paths.project_root() / "benchmarks" / "common.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_results_summary_is_rebuilt_from_the_newest_section_of_each_benchmark(tmp_path):
+    common = _bench_common()
+    results = tmp_path / "RESULTS.md"
+    section = "## Inverse kinematics: 4,000 KR210 waypoints\n\n{} UTC — 2 cores\n\n| a |\n|---|\n| 1 |\n\n{}\n\n"
+    results.write_text("# Benchmark results\n\nIntro.\n\n"
+                       + section.format("2026-01-01 10:00", "Old. Goal: <= 10 ms: MISSED.")
+                       + section.format("2026-01-02 10:00", "Method first. Goal: <= 10 ms: met (median 9 ms)."))
+    assert common.refresh_summary(results)
+    text = results.read_text()
+    row = next(line for line in text.splitlines() if line.startswith("| `bench_ik.py`"))
+    assert "2026-01-02 10:00" in row and "Goal: <= 10 ms: met (median 9 ms)." in row and "Method" not in row
+    assert "| `bench_simulate.py` | (not run yet) |" in text
+    assert text.index("<!-- end of summary -->") < text.index("## Inverse")
+    assert not common.refresh_summary(results) and results.read_text() == text      # idempotent
+    committed = (paths.project_root() / "benchmarks" / "RESULTS.md").read_text()
+    copy = tmp_path / "committed.md"
+    copy.write_text(committed)
+    assert not common.refresh_summary(copy), "benchmarks/RESULTS.md: summary is stale (python benchmarks/common.py)"
