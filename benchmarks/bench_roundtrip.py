@@ -40,7 +40,7 @@ def main():
             ["median noise draws (realised)", statistics.median(attempts) if attempts else "-"],
             ["max noise draws (realised)", max(attempts) if attempts else "-"],
             ["median s per recording", statistics.median(seconds)], ["worst s per recording", max(seconds)]]
-    notes = ("Goal: 512 / 512 round trips, none wrong. "
+    notes = (f"Goal: 512 / 512 round trips, none wrong: {'met' if ok == 512 else 'MISSED'} ({ok} / 512). "
              + (f"Refused: {', '.join(refused[:12])}{' …' if len(refused) > 12 else ''}." if refused else ""))
     append_results("Generator round trip of all 512 patterns (seed 1)", ["quantity", "value"], rows, notes)
     return 0 if not wrong and not refused else 1
