@@ -36,7 +36,7 @@ from cpnet_lab.arm.minimum_jerk import (_COEFFICIENTS, _HIGHER, _continuity_syst
                                         _sample, minimum_jerk_samples)
 from cpnet_lab.recordings.filtering import mean_filter
 
-__all__ = ["speed_operator", "detect_edges", "inside_speed", "EdgeFamily"]
+__all__ = ["speed_operator", "detect_edges", "detect_edges_many", "inside_speed", "EdgeFamily", "EdgeSpeeds"]
 
 _POWERS = np.arange(6)
 
@@ -104,6 +104,25 @@ def detect_edges(speed, threshold: float, fraction: float, min_frames: int):
     return int(full[0]), int(full[-1]) + min_frames - 1
 
 
+def detect_edges_many(speeds, threshold: float, fraction: float, min_frames: int) -> list:
+    """:func:`detect_edges` of every row of ``speeds`` (shape (k, n)): a list of ``(start, end)`` or None.
+
+    Examples
+    --------
+    >>> detect_edges_many(np.array([[0, 0.1, 0.2, 0.2, 0.1, 0], [0, 0.1, 0.0, 0.2, 0.1, 0]]), 0.05, 0.05, 3)
+    [(1, 4), None]
+    """
+    speeds = np.asarray(speeds, dtype=float)
+    moving = speeds > np.maximum(threshold, fraction * speeds.max(axis=1))[:, None]
+    full = moving[:, min_frames - 1:].copy()              # full[:, i]: frames i .. i + min_frames - 1 all move
+    for shift in range(min_frames - 1):
+        full &= moving[:, shift:moving.shape[1] - min_frames + 1 + shift]
+    found = full.any(axis=1).tolist()
+    first = np.argmax(full, axis=1).tolist()
+    last = (full.shape[1] - np.argmax(full[:, ::-1], axis=1) + min_frames - 2).tolist()
+    return [(a, b) if ok else None for ok, a, b in zip(found, first, last)]
+
+
 def _two_knot(ta, tb, pa, va, pb, vb):
     """Monomial coefficients (6, d) in s = (t - ta) / (tb - ta) of the rest-accelerated two-knot quintic."""
     h = tb - ta
@@ -114,6 +133,21 @@ def _two_knot(ta, tb, pa, va, pb, vb):
 def _evaluate(coefficients, s):
     """Quintic of monomial ``coefficients`` (6, d) at ``s`` (k,), shape (k, d)."""
     return (s[:, None] ** _POWERS) @ coefficients
+
+
+def _times(matrix, stack):
+    """``matrix @ stack[i]`` for every i: ``matrix`` (a, b), ``stack`` (k, b, d), shape (k, a, d); one product."""
+    k, b, d = stack.shape
+    return (matrix @ stack.transpose(1, 0, 2).reshape(b, k * d)).reshape(-1, k, d).transpose(1, 0, 2)
+
+
+def _horner(coefficients, s):
+    """Quintics of monomial ``coefficients`` (k, 6, d) at ``s`` (k, m), shape (k, m, d)."""
+    s = s[..., None]
+    value = coefficients[:, None, 5]
+    for power in range(4, -1, -1):
+        value = value * s + coefficients[:, None, power]
+    return value
 
 
 def inside_speed(operator, d0, path, reach: float) -> np.ndarray:
@@ -131,13 +165,17 @@ def inside_speed(operator, d0, path, reach: float) -> np.ndarray:
     >>> inside_speed(speed_operator(times, 0), np.zeros(3), path, 0.05).round(6).tolist()   # held at 5 cm
     [0.6, 0.6, 0.45, 0.15, 0.0, 0.0]
     """
-    wrist = d0 + path
+    velocity = operator @ _inside(d0 + path, reach)
+    return np.sqrt(np.einsum("ij,ij->i", velocity, velocity))
+
+
+def _inside(wrist, reach: float):
+    """``wrist`` (n, 3) with its rows beyond ``reach`` (m) scaled back onto the sphere, in place."""
     squared = np.einsum("ij,ij->i", wrist, wrist)
     outside = squared > reach * reach
     if outside.any():
         wrist[outside] *= reach / np.sqrt(squared[outside])[:, None]
-    velocity = operator @ wrist
-    return np.sqrt(np.einsum("ij,ij->i", velocity, velocity))
+    return wrist
 
 
 class _MovingFirst:
@@ -184,6 +222,31 @@ class _MovingFirst:
         self.fixed = np.outer(_COEFFICIENTS[:, 0], self.p0) + np.outer(_COEFFICIENTS[:, 3], self.p1)
         self.moving = np.outer(_COEFFICIENTS[:, 1], self.v0)
         self.bounds = np.array([0.0, self.t1])
+        self.known_part = np.outer(self.end_rows[:, 0], self.p0) + np.outer(self.end_rows[:, 3], self.p1)
+        self.velocity_part = np.outer(self.end_rows[:, 1], self.v0)
+        self.last = int(np.searchsorted(self.times, self.t1))          # frames before knot 1
+
+    def head_many(self, t0):
+        """For first knot times ``t0`` (k,): ``(u1, head)``, the knot-1 velocity and acceleration (k, 2, d)
+        and the spline at the :attr:`last` frames before knot 1 (k, last, d; specified from ``t0`` on).
+
+        :meth:`samples`' 2 x 2 system, written out: rows ``r_i = end_rows[i] / h0^(3 + i)`` times
+        ``(1, h0, h0^2, 1, h0, h0^2)``."""
+        h = self.t1 - t0
+        h2 = h * h
+        jerk, snap = 1.0 / (h2 * h), 1.0 / (h2 * h2)
+        (r00, r01), (r10, r11) = self.reduced
+        e = self.end_rows
+        a, b = r00 + e[0, 4] * h * jerk, r01 + e[0, 5] * h2 * jerk
+        c, d = r10 + e[1, 4] * h * snap, r11 + e[1, 5] * h2 * snap
+        rhs0 = self.free[0] - jerk[:, None] * (self.known_part[0] + h[:, None] * self.velocity_part[0])
+        rhs1 = self.free[1] - snap[:, None] * (self.known_part[1] + h[:, None] * self.velocity_part[1])
+        det = (a * d - b * c)[:, None]
+        v1 = (d[:, None] * rhs0 - b[:, None] * rhs1) / det
+        a1 = (a[:, None] * rhs1 - c[:, None] * rhs0) / det
+        coefficients = (self.fixed + h[:, None, None] * self.moving + _COEFFICIENTS[:, 4, None] * (h[:, None] * v1)[:, None]
+                        + _COEFFICIENTS[:, 5, None] * (h2[:, None] * a1)[:, None])
+        return np.stack([v1, a1], axis=1), _horner(coefficients, (self.times[:self.last] - t0[:, None]) / h[:, None])
 
     def samples(self, t0: float) -> np.ndarray:
         h0 = self.t1 - t0
@@ -208,6 +271,14 @@ class _MovingLast:
         self.reversed = _MovingFirst(-np.asarray(knot_times, dtype=float)[::-1], np.asarray(knot_points)[::-1],
                                      -np.asarray(end_velocity, dtype=float), -np.asarray(start_velocity, dtype=float),
                                      -times[::-1])
+
+        self.last = self.reversed.last                                # frames after the next-to-last knot
+        self.base, self.response = self.reversed.base[::-1], self.reversed.response[::-1]
+
+    def head_many(self, t_last):
+        """:meth:`_MovingFirst.head_many` in forward time: the spline at the last :attr:`last` frames."""
+        u1, head = self.reversed.head_many(-t_last)
+        return u1, head[:, ::-1]
 
     def samples(self, t_last: float) -> np.ndarray:
         return self.reversed.samples(-t_last)[::-1]
@@ -330,3 +401,114 @@ class EdgeFamily:
         path[n - len(offset):] = offset
         path[:len(onset)] = onset
         return path
+
+
+class EdgeSpeeds:
+    """The smoothed speeds of an :class:`EdgeFamily`'s paths for many edge values at once.
+
+    ``speeds(xs)[i]`` is :func:`inside_speed` of ``family.path(xs[i])`` (to rounding, tested).
+    Only the frames of the moving edge piece (the *window*; for a brisk edge also the body's
+    first or last interval) are evaluated per try, and pulled back inside the reach sphere; the
+    other edge's piece is fixed; the body between is fixed (a submovement edge) or its fixed
+    samples plus a rank-two correction in the knot's velocity and acceleration (a brisk edge).
+    The chain's velocity is linear in the wrist, so it is a precomputed part plus the window's
+    few rows (plus the correction, and the pull-back of body frames beyond the reach sphere).
+
+    Parameters
+    ----------
+    family : EdgeFamily
+        The moving-edge paths.
+    operator : numpy.ndarray, shape (n, n)
+        :func:`speed_operator` of the frame times.
+    d0 : numpy.ndarray, shape (3,)
+        Rest wrist (the paths are relative to it), m.
+    reach : float
+        Radius of the reach sphere, m.
+    """
+
+    def __init__(self, family, operator, d0, reach: float):
+        self.family, self.operator, self.d0, self.reach = family, operator, d0, reach
+        times, n, onset, body = family.times, len(family.times), family.side == "onset", family.body
+        if body is not None:
+            count = body.last
+        elif onset:
+            count = int(np.searchsorted(times, family.instants[0], side="right"))
+        else:
+            count = n - int(np.searchsorted(times, family.instants[-1], side="left"))
+        self.window = slice(0, count) if onset else slice(n - count, n)
+        self.window_times = times[self.window]
+        moving = np.zeros(n, dtype=bool)
+        moving[self.window] = True
+        if body is None:                      # all but the window is fixed
+            constant = ~moving
+            wrist = _inside(d0 + family.path(0.3 if family.sub_on or family.sub_off else 0.0), reach)
+        else:                                 # the other edge's piece is fixed, the body moves with u1
+            _, piece = family.fixed_piece
+            constant = np.zeros(n, dtype=bool)
+            constant[slice(n - len(piece), n) if onset else slice(0, len(piece))] = True
+            wrist = np.zeros((n, 3))
+            wrist[constant] = _inside(d0 + piece, reach)
+            inner = ~(constant | moving)
+            self.body_path, self.body_response = d0 + body.base[inner], body.response[inner]
+            wrist[inner] = self.body_path
+            self.body_operator = operator[:, inner]
+            self.velocity_response = self.body_operator @ self.body_response
+        self.velocity = operator[:, ~moving] @ wrist[~moving]
+        touched = np.flatnonzero(np.any(operator[:, self.window] != 0.0, axis=1))
+        self.rows = slice(int(touched[0]), int(touched[-1]) + 1)
+        self.window_operator = operator[self.rows, self.window]
+        # submovement edge pieces: C @ [pa, h va, 0, pb, h vb, 0] = fixed + h * moving
+        if family.sub_on if onset else family.sub_off:
+            pa, va, pb, vb = family.on_piece if onset else family.off_piece
+            self.piece_fixed = np.outer(_COEFFICIENTS[:, 0], pa) + np.outer(_COEFFICIENTS[:, 3], pb)
+            self.piece_moving = np.outer(_COEFFICIENTS[:, 1], va) + np.outer(_COEFFICIENTS[:, 4], vb)
+
+    def _heads(self, x):
+        """(u1 (k, 2, 3) or None, the paths at the window frames (k, w, 3)) for edge values ``x`` (k,)."""
+        family, t = self.family, self.window_times
+        if family.side == "onset":
+            if family.sub_on:
+                begin, duration, t_start = family.instants[0] - x, x, family.instants[0]
+                h = t_start - begin
+                piece = _horner(self.piece_fixed + h[:, None, None] * self.piece_moving,
+                                np.clip((t - begin[:, None]) / duration[:, None], 0.0, 1.0))
+                return None, piece                            # the window is the onset piece
+            t_start = family.start_t + x
+            s = np.clip((t - (t_start - family.lead)[:, None]) / family.lead, 0.0, 1.0)
+            piece = _horner(np.broadcast_to(family.on_coefficients, (len(x), 6, 3)), s)
+            u1, head = family.body.head_many(t_start)
+            return u1, np.where((t <= t_start[:, None])[..., None], piece, head)
+        if family.sub_off:
+            t_end = family.instants[-1]
+            h = (t_end + x) - t_end
+            piece = _horner(self.piece_fixed + h[:, None, None] * self.piece_moving,
+                            np.clip((t - t_end) / x[:, None], 0.0, 1.0))
+            return None, piece
+        t_end = family.end_t + x
+        s = np.clip((t - t_end[:, None]) / family.lag, 0.0, 1.0)
+        piece = _horner(np.broadcast_to(family.off_coefficients, (len(x), 6, 3)), s)
+        u1, head = family.body.head_many(t_end)
+        return u1, np.where((t >= t_end[:, None])[..., None], piece, head)
+
+    def speeds(self, xs) -> np.ndarray:
+        """Smoothed speeds (m/s, shape (k, n)) of the wrist with the moving edge at each of ``xs`` (k,)."""
+        x = np.asarray(xs, dtype=float)
+        u1, head = self._heads(x)
+        wrist = self.d0 + head
+        squared = np.einsum("kij,kij->ki", wrist, wrist)
+        outside = squared > self.reach * self.reach
+        if outside.any():
+            wrist = np.where(outside[..., None], wrist * (self.reach / np.sqrt(squared))[..., None], wrist)
+        velocity = np.repeat(self.velocity[None], len(x), axis=0) if u1 is None else (
+            self.velocity + _times(self.velocity_response, u1))
+        velocity[:, self.rows] += _times(self.window_operator, wrist)
+        if u1 is not None:                    # body frames beyond the reach sphere: their pull-back's velocity
+            body = self.body_path + _times(self.body_response, u1)
+            squared = np.einsum("kij,kij->ki", body, body)
+            outside = squared > self.reach * self.reach
+            if outside.any():
+                frames = np.flatnonzero(outside.any(axis=0))
+                body, squared, outside = body[:, frames], squared[:, frames], outside[:, frames, None]
+                pulled = np.where(outside, body * (self.reach / np.sqrt(squared))[..., None] - body, 0.0)
+                velocity += _times(self.body_operator[:, frames], pulled)
+        return np.sqrt(np.einsum("kij,kij->ki", velocity, velocity))

@@ -25,7 +25,9 @@ from cpnet_lab.recordings import encoding
 from cpnet_lab.recordings import preprocessing
 from cpnet_lab.recordings import readers as recording
 from cpnet_lab.recordings import segmentation
-from cpnet_lab.synthetic.edges import EdgeFamily, detect_edges, inside_speed, speed_operator
+from cpnet_lab.synthetic import bisection
+from cpnet_lab.synthetic.edges import (EdgeFamily, EdgeSpeeds, detect_edges, detect_edges_many, inside_speed,
+                                      speed_operator)
 from cpnet_lab.synthetic.grid import FULL_GRID, margin_under
 from cpnet_lab.synthetic.sensor import DEFAULT_TARGET, FPS, KinectPlacement, _arm_lengths, rest_wrist
 
@@ -493,13 +495,14 @@ def _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame
     def fast_speed(side, x, other):
         if family.get("key") != (side, other) or family["via"] is not via_r:
             family.clear()
-            family.update(key=(side, other), via=via_r, speeds={}, edges=EdgeFamily(
-                side, profile, other, directions * np.maximum(via_r, 0.0)[:, None], instants, start_t, end_t,
-                directions, goal, times))
+            edges = EdgeFamily(side, profile, other, directions * np.maximum(via_r, 0.0)[:, None], instants,
+                               start_t, end_t, directions, goal, times)
+            family.update(key=(side, other), via=via_r, speeds={}, edges=edges,
+                          batch=EdgeSpeeds(edges, operator, d0, reach))
         speeds = family["speeds"]
-        if x not in speeds:
+        if x is not None and x not in speeds:     # x None: only set the family up
             speeds[x] = inside_speed(operator, d0, family["edges"].path(x), reach)
-        return speeds[x]
+        return speeds.get(x)
 
     def detected(side, x, threshold):
         found = None if not _FAST_TRIES else detect_edges(fast_speed(side, x, off_x if side == "onset" else on_x),
@@ -517,18 +520,29 @@ def _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame
     def end_of(x, threshold):
         return detected("offset", x, threshold)[1]
 
+    def batch(side, xs, thresholds):      # many tries at once (None: no run, ask start_of / end_of)
+        fast_speed(side, None, off_x if side == "onset" else on_x)
+        speeds, end = family["batch"].speeds(xs), int(side == "offset")
+        return [[None if f is None else f[end] for f in detect_edges_many(
+            speeds, settings["speed_threshold"] if c is None else c, settings["speed_fraction"],
+            settings["min_moving_frames"])] for c in thresholds]
+
+    def solve(side, *bracket, increasing):
+        one = start_of if side == "onset" else end_of
+        if not _FAST_TRIES:
+            return _solve_centred(one, *bracket, increasing, band=band)
+        return bisection.solve_centred(lambda xs, c: batch(side, xs, c), one, *bracket, increasing, band=band)
+
     best = None
     for _ in range(iterations):
         if sub_on:      # a longer onset starts earlier: the detected start falls as it grows
-            on_x, _ = _solve_centred(start_of, start_frame, 0.12, 0.6, increasing=False, band=band)
+            on_x, _ = solve("onset", start_frame, 0.12, 0.6, increasing=False)
         else:
-            on_x, _ = _solve_centred(start_of, start_frame, -0.15, min(0.25, instants[0] - start_t - 0.05),
-                                      increasing=True, band=band)
+            on_x, _ = solve("onset", start_frame, -0.15, min(0.25, instants[0] - start_t - 0.05), increasing=True)
         if sub_off:     # a longer offset ends later
-            off_x, _ = _solve_centred(end_of, end_frame, 0.12, 0.6, increasing=True, band=band)
+            off_x, _ = solve("offset", end_frame, 0.12, 0.6, increasing=True)
         else:
-            off_x, _ = _solve_centred(end_of, end_frame, max(-0.25, instants[-1] - end_t + 0.05), 0.15,
-                                       increasing=True, band=band)
+            off_x, _ = solve("offset", end_frame, max(-0.25, instants[-1] - end_t + 0.05), 0.15, increasing=True)
         knots_t, knots_p, wrist, _ = path_of(on_x, off_x, via_r)
         processed = _pipeline(_frames_from_positions(times, placement.to_camera(wrist)), options)
         trajectory = processed.trajectory

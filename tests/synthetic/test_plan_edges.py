@@ -134,3 +134,81 @@ def test_robust_margin_stops_only_when_the_candidate_cannot_be_taken():
     stopped = plan._robust_margin(clean, "001110111", {}, grid, list(range(len(grid))), floor)
     assert stopped <= floor
     assert plan._robust_margin(clean, "001110111", {}, grid, list(range(len(grid))), min(every) - 1) == min(every)
+
+
+@pytest.mark.parametrize("kind, side", list(RANGES))
+@pytest.mark.parametrize("shrink", [1.0, 0.97])
+def test_edge_speeds_are_the_speeds_of_the_edge_family_paths(kind, side, shrink):
+    """Batched window speeds = inside_speed of each path (1e-12 m/s), the same frames; ``shrink`` < 1 puts
+    window and body frames beyond the reach sphere, so their pull-back is exercised too."""
+    times, start_t, end_t, instants, goal, directions, via_r = _geometry()
+    profile, d0 = PROFILES[kind], rest_wrist()
+    moving, other = RANGES[(kind, side)]
+    family = edges.EdgeFamily(side, profile, other, directions * via_r[:, None], instants, start_t, end_t,
+                              directions, goal, times)
+    operator = edges.speed_operator(times, 7)
+    reach = shrink * float(sum(_arm_lengths()))
+    xs = np.linspace(moving[0], moving[-1], 23)
+    batched = edges.EdgeSpeeds(family, operator, d0, reach).speeds(xs)
+    pulled = 0
+    for x, speed in zip(xs, batched):
+        path = family.path(x)
+        pulled += int((np.linalg.norm(d0 + path, axis=1) > reach).sum())
+        exact = edges.inside_speed(operator, d0, path, reach)
+        assert speed == pytest.approx(exact, abs=1e-12)
+        for threshold in (0.04, 0.05, 0.06):
+            assert edges.detect_edges_many(speed[None], threshold, 0.05, 5) == [edges.detect_edges(exact, threshold,
+                                                                                                    0.05, 5)]
+    assert (pulled > 0) == (shrink < 1)
+
+
+def test_detect_edges_many_is_detect_edges_per_row():
+    rng = make_rng(7)
+    for min_frames in (1, 3, 5):
+        speeds = np.abs(rng.normal(scale=0.06, size=(300, 40))) * (rng.random((300, 40)) < 0.8)
+        assert edges.detect_edges_many(speeds, 0.05, 0.05, min_frames) == [
+            edges.detect_edges(row, 0.05, 0.05, min_frames) for row in speeds]
+
+
+def _stepped(rng, increasing):
+    """A monotone integer 'detection' of x in [0, 1] (steps at random places, some thresholds shifted) and
+    a batch of it that cannot tell some tries (None)."""
+    steps = np.sort(rng.uniform(0, 1, 40))
+    shift = {None: 0.0, 0.04: rng.uniform(-0.01, 0.01), 0.06: rng.uniform(-0.01, 0.01)}
+
+    def one(x, threshold=None):
+        frame = int(np.searchsorted(steps, x + shift[threshold]))
+        return frame if increasing else 40 - frame
+
+    def batch(xs, thresholds):
+        return [[None if rng.random() < 0.2 else one(x, c) for x in xs] for c in thresholds]
+    return one, batch
+
+
+def test_batched_bisections_make_the_same_decisions_as_one_try_at_a_time():
+    """bisection.solve_monotone / solve_centred give plan._solve_monotone / _solve_centred's results, bit for bit."""
+    from cpnet_lab.synthetic import bisection
+
+    rng = make_rng(8)
+    for case in range(300):
+        increasing = bool(case % 2)
+        one, batch = _stepped(rng, increasing)
+        want = int(rng.integers(0, 41))
+        low, high = sorted(rng.uniform(-0.2, 1.2, 2))
+        rounds = int(rng.integers(1, 21))
+        expected = plan._solve_monotone(lambda x: one(x), want, low, high, increasing, rounds)
+        for depth in (1, 2, 3, 5):
+            assert bisection.solve_monotone(batch, one, want, low, high, increasing, rounds, depth) == expected
+        expected = plan._solve_centred(one, want, low, high, increasing, band=(0.04, 0.06))
+        for depth, end_depth in ((3, 2), (1, 1), (4, 3)):
+            assert bisection.solve_centred(batch, one, want, low, high, increasing, band=(0.04, 0.06),
+                                           depth=depth, end_depth=end_depth) == expected
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("code", ["010101011", "111101111", "010000000", "011111111", "101010100"])
+def test_fast_tries_plan_the_same_reach_as_exact_ones_on_more_codes(code, monkeypatch):
+    """The hard codes of benchmarks/bench_simulate.py and one with a slow start and a quick finish."""
+    fast = plan.plan_reach(code)
+    monkeypatch.setattr(plan, "_FAST_TRIES", False)
+    assert _plans_equal(fast, plan.plan_reach(code))
