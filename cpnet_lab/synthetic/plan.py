@@ -26,6 +26,7 @@ from cpnet_lab.recordings import preprocessing
 from cpnet_lab.recordings import readers as recording
 from cpnet_lab.recordings import segmentation
 from cpnet_lab.synthetic import bisection
+from cpnet_lab.synthetic.chain import chain_trajectory
 from cpnet_lab.synthetic.edges import (EdgeFamily, EdgeSpeeds, detect_edges, detect_edges_many, inside_speed,
                                       speed_operator)
 from cpnet_lab.synthetic.grid import FULL_GRID, margin_under
@@ -417,8 +418,9 @@ def plan_reach(pattern, target=DEFAULT_TARGET, duration: float = 3.2, rest_befor
     return ReachPlan(bits, times, wrist, knots_t, knots_p, clean, start_t, end_t - start_t)
 
 
-#: Tries of the edge bisection detected on :class:`~cpnet_lab.synthetic.edges.EdgeFamily` paths (False:
-#: on the exact paths, each built and segmented in full; the same frames, only slower).
+#: Tries of the edge bisection detected in batches on :class:`~cpnet_lab.synthetic.edges.EdgeFamily` paths,
+#: and the chain run on the arrays (:mod:`~cpnet_lab.synthetic.chain`) (False: one try at a time on the
+#: exact paths, each built and segmented in full, and the frame-level chain; the same plans, only slower).
 _FAST_TRIES = True
 
 
@@ -544,12 +546,16 @@ def _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame
         else:
             off_x, _ = solve("offset", end_frame, max(-0.25, instants[-1] - end_t + 0.05), 0.15, increasing=True)
         knots_t, knots_p, wrist, _ = path_of(on_x, off_x, via_r)
-        processed = _pipeline(_frames_from_positions(times, placement.to_camera(wrist)), options)
-        trajectory = processed.trajectory
+        camera = placement.to_camera(wrist)
+        found = chain_trajectory(times, camera, options) if _FAST_TRIES else None
+        if found is None:
+            processed = _pipeline(_frames_from_positions(times, camera), options)
+            found = processed.segment.start, processed.segment.end, processed.trajectory
+        detected_start, detected_end, trajectory = found
         reach_len = float(np.linalg.norm(trajectory[-1]))
         reference = fractions * reach_len
         achieved = np.linalg.norm(trajectory[1:-1], axis=1)
-        on_time = processed.segment.start == start_frame and processed.segment.end == end_frame
+        on_time = detected_start == start_frame and detected_end == end_frame
         score = float(np.min(want * (achieved - reference) / margins)) / (reach_len / 10)
         if on_time and (best is None or score > best[0]):
             best = (score, knots_t, knots_p, wrist, trajectory)
