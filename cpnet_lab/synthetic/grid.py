@@ -25,7 +25,7 @@ from cpnet_lab.errata import Erratum
 from cpnet_lab.errors import RecordingError
 from cpnet_lab.recordings import encoding, preprocessing
 
-__all__ = ["GRID_FILTERS", "RADII", "SPEED_THRESHOLDS", "FILTER_GRID", "FULL_GRID", "MIN_MARGIN", "ROBUST_ACCEPTANCE", "margin_under",
+__all__ = ["GRID_FILTERS", "RADII", "SPEED_THRESHOLDS", "FILTER_GRID", "FULL_GRID", "MIN_MARGIN", "ROBUST_ACCEPTANCE", "margin_under", "margin_of",
            "accepted", "grid_report", "robustness_summary", "ERRATA"]
 
 #: The filters of the robustness grid (the chain also knows "none", which the grid leaves out).
@@ -53,6 +53,19 @@ def margin_under(frame, code: str, options: dict) -> float:
         trajectory = preprocessing.process_frame(frame, **options).trajectory
     except RecordingError:
         return float("-inf")
+    return margin_of(trajectory, code)
+
+
+def margin_of(trajectory, code: str) -> float:
+    """Signed smallest bit margin (m) of an (11, 3) trajectory: negative if it does not encode to ``code``.
+
+    Examples
+    --------
+    >>> trajectory = np.linspace([0.0, 0.0, 0.0], [0.5, 0.0, 0.0], 11)
+    >>> trajectory[1:-1] += [[0.0, 0.0, 0.02]] * 9          # every passing point 2 cm above the line
+    >>> round(margin_of(trajectory, encoding.pattern_to_string(encoding.encode(trajectory))), 6) > 0
+    True
+    """
     margin = float(np.abs(encoding.encoding_margins(trajectory)).min())
     return margin if encoding.pattern_to_string(encoding.encode(trajectory)) == code else -margin
 

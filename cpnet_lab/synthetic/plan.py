@@ -29,7 +29,7 @@ from cpnet_lab.synthetic import bisection
 from cpnet_lab.synthetic.chain import chain_trajectory
 from cpnet_lab.synthetic.edges import (EdgeFamily, EdgeSpeeds, detect_edges, detect_edges_many, inside_speed,
                                       speed_operator)
-from cpnet_lab.synthetic.grid import FULL_GRID, margin_under
+from cpnet_lab.synthetic.grid import FULL_GRID, margin_of, margin_under
 from cpnet_lab.synthetic.sensor import DEFAULT_TARGET, FPS, KinectPlacement, _arm_lengths, rest_wrist
 
 __all__ = ["ReachPlan", "EDGE_PROFILES", "SUBMOVEMENTS", "ROBUST_PLAN_MARGIN", "minimum_jerk_through", "plan_reach", "arm_reachable"]
@@ -403,9 +403,9 @@ def plan_reach(pattern, target=DEFAULT_TARGET, duration: float = 3.2, rest_befor
                             placement, options, iterations, band, operator)
         if found is None or found[0] <= 0:
             continue
-        clean = _frames_from_positions(times, placement.to_camera(found[3]))
-        robust = _robust_margin(clean, encoding.pattern_to_string(bits), options, robust_grid, order,
-                                None if best is None else best[0])
+        camera = placement.to_camera(found[3])
+        robust = _robust_margin(_frames_from_positions(times, camera), encoding.pattern_to_string(bits), options,
+                                robust_grid, order, None if best is None else best[0], (times, camera))
         if best is None or robust > best[0]:
             best = (robust, *found[1:])
         if robust >= robust_margin:
@@ -424,17 +424,20 @@ def plan_reach(pattern, target=DEFAULT_TARGET, duration: float = 3.2, rest_befor
 _FAST_TRIES = True
 
 
-def _robust_margin(clean, code, options, grid, order, floor=None):
+def _robust_margin(clean, code, options, grid, order, floor=None, arrays=None):
     """``min(margin_under(clean, code, options + o) for o in grid)``, or any value <= ``floor`` once one is found.
 
     :func:`plan_reach` takes a candidate only if its margin beats ``floor`` (the best so far, which
     is below the margin that ends the search), so once a setting is at or under it the rest cannot
     matter. ``order`` (indices into ``grid``) is tried in turn and the setting found lowest moved
-    to its front, where the next candidate's margin is likely lowest too.
+    to its front, where the next candidate's margin is likely lowest too. ``arrays`` (times, camera
+    points) of ``clean``: the chain runs on them where :func:`~cpnet_lab.synthetic.chain.chain_trajectory` can.
     """
     lowest, where = float("inf"), None
     for position, index in enumerate(order):
-        value = margin_under(clean, code, {**options, **grid[index]})
+        setting = {**options, **grid[index]}
+        found = chain_trajectory(*arrays, setting) if arrays is not None and _FAST_TRIES else None
+        value = margin_under(clean, code, setting) if found is None else margin_of(found[2], code)
         if value < lowest:
             lowest, where = value, position
         if floor is not None and lowest <= floor:

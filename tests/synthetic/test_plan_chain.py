@@ -65,3 +65,15 @@ def test_chain_on_arrays_leaves_what_it_does_not_mirror_to_process_frame(planned
         with pytest.raises(InputError) as chains:
             _chain(planned.times, camera, bad)
         assert str(ours.value) == str(chains.value)
+
+
+def test_robust_margin_on_arrays_is_the_margin_under_every_setting(planned):
+    from cpnet_lab.synthetic.grid import margin_under
+
+    camera = KinectPlacement().to_camera(planned.wrist)
+    clean = plan._frames_from_positions(planned.times, camera)
+    for code in ("001110111", "001110110"):
+        every = [margin_under(clean, code, dict(o)) for o in FULL_GRID]
+        on_arrays = plan._robust_margin(clean, code, {}, FULL_GRID, list(range(len(FULL_GRID))),
+                                        arrays=(planned.times, camera))
+        assert on_arrays == min(every)
