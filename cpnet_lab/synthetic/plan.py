@@ -18,7 +18,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cpnet_lab import arm
 from cpnet_lab.arm.minimum_jerk import minimum_jerk_spline
 from cpnet_lab.errors import InputError
 from cpnet_lab.recordings import encoding
@@ -30,6 +29,7 @@ from cpnet_lab.synthetic.chain import chain_trajectory
 from cpnet_lab.synthetic.edges import (EdgeFamily, EdgeSpeeds, detect_edges, detect_edges_many, inside_speed,
                                       speed_operator)
 from cpnet_lab.synthetic.grid import FULL_GRID, margin_of, margin_under
+from cpnet_lab.synthetic.reachability import arm_reachable
 from cpnet_lab.synthetic.sensor import DEFAULT_TARGET, FPS, KinectPlacement, _arm_lengths, rest_wrist
 
 __all__ = ["ReachPlan", "EDGE_PROFILES", "SUBMOVEMENTS", "ROBUST_PLAN_MARGIN", "minimum_jerk_through", "plan_reach", "arm_reachable"]
@@ -614,60 +614,3 @@ def _build_path(profile, on_x, off_x, via_r, directions, instants, times, start_
     knots_t = np.array([*knots_t, *body_t, last_t])
     knots_p = np.vstack([*knots_p, *body_p, goal])
     return knots_t, knots_p, _inside_reach(d0 + path)
-
-
-def arm_reachable(wrist, use_ik: bool = True, tolerance: float = 1e-6,
-                  ik_residual: float = 1e-3) -> np.ndarray:
-    """Which wrist positions the human arm can reach.
-
-    Geometric test: the distance from the shoulder must lie in the shell from
-    the inner radius (set by the elbow-flexion limit of
-    :data:`~cpnet_lab.arm.HUMAN_ARM`) to ``L_u + L_f``, each bound
-    widened by ``tolerance``; with ``use_ik`` also position IK
-    (:func:`cpnet_lab.arm.solve_ik`, from q = 0, within all joint limits)
-    must converge or leave a position residual of at most ``ik_residual``.
-
-    Parameters
-    ----------
-    wrist : array_like, shape (n, 3) or (3,)
-        Wrist positions in the shoulder frame (x forward, y left, z up), metres.
-    use_ik : bool, optional
-        Also require position IK within the joint limits (default True).
-    tolerance : float, optional
-        Slack on both radii of the geometric shell, metres (default 1e-6 m = 1 µm:
-        only rounding; D0, the fully stretched arm, lies exactly on the outer radius).
-    ik_residual : float, optional
-        Largest accepted IK position error when the solver stops short, metres
-        (default 1e-3 m = 1 mm: damped least squares can stall a fraction of a
-        millimetre short near full extension; far below the Kinect's error).
-
-    Returns
-    -------
-    numpy.ndarray, shape (n,), bool
-        True where the position is reachable.
-
-    Raises
-    ------
-    InputError
-        ``wrist`` is not of shape (n, 3) or (3,), or holds NaN/inf.
-    """
-    given = np.asarray(wrist, dtype=float)
-    if given.ndim not in (1, 2) or given.shape[-1] != 3 or not np.all(np.isfinite(given)):
-        raise InputError(f"wrist must be finite positions of shape (n, 3) or (3,) in metres, got shape "
-                         f"{given.shape}")
-    wrist = given.reshape(-1, 3)
-    upper, fore = _arm_lengths()
-    elbow = arm.HUMAN_ARM.joints[2]
-    inner_angle = np.pi - float(elbow.upper)  # largest flexion leaves this angle between the segments
-    inner = np.sqrt(upper ** 2 + fore ** 2 - 2 * upper * fore * np.cos(inner_angle))
-    distance = np.linalg.norm(wrist, axis=1)
-    ok = (distance <= upper + fore + tolerance) & (distance >= inner - tolerance)
-    if use_ik and ok.any():
-        result = arm.solve_ik(arm.HUMAN_ARM, wrist, q0=np.zeros(arm.HUMAN_ARM.nq),
-                                     tol=1e-4, seed=0)
-        # near full extension (D0 itself is a singular, fully stretched pose) damped least squares
-        # can stall a fraction of a millimetre short; ik_residual (1 mm) is far below the Kinect's error
-        ok &= np.asarray(result.converged, dtype=bool) | (np.asarray(result.position_error) <= ik_residual)
-    return ok
-
-
