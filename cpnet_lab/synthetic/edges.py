@@ -424,11 +424,14 @@ class EdgeSpeeds:
         Rest wrist (the paths are relative to it), m.
     reach : float
         Radius of the reach sphere, m.
+    rows : dict, optional
+        Cache of the operator rows a window touches, shared by the families of one operator.
     """
 
-    def __init__(self, family, operator, d0, reach: float):
+    def __init__(self, family, operator, d0, reach: float, rows=None):
         self.family, self.operator, self.d0, self.reach = family, operator, d0, reach
         times, n, onset, body = family.times, len(family.times), family.side == "onset", family.body
+        rows = {} if rows is None else rows
         if body is not None:
             count = body.last
         elif onset:
@@ -437,25 +440,26 @@ class EdgeSpeeds:
             count = n - int(np.searchsorted(times, family.instants[-1], side="left"))
         self.window = slice(0, count) if onset else slice(n - count, n)
         self.window_times = times[self.window]
-        moving = np.zeros(n, dtype=bool)
-        moving[self.window] = True
         if body is None:                      # all but the window is fixed
-            constant = ~moving
             wrist = _inside(d0 + family.path(0.3 if family.sub_on or family.sub_off else 0.0), reach)
         else:                                 # the other edge's piece is fixed, the body moves with u1
             _, piece = family.fixed_piece
-            constant = np.zeros(n, dtype=bool)
-            constant[slice(n - len(piece), n) if onset else slice(0, len(piece))] = True
-            wrist = np.zeros((n, 3))
+            constant = slice(n - len(piece), n) if onset else slice(0, len(piece))
+            inner = np.ones(n, dtype=bool)
+            inner[constant] = inner[self.window] = False
+            self.inner = np.flatnonzero(inner)
+            wrist = d0 + body.base
             wrist[constant] = _inside(d0 + piece, reach)
-            inner = ~(constant | moving)
-            self.body_path, self.body_response = d0 + body.base[inner], body.response[inner]
-            wrist[inner] = self.body_path
-            self.body_operator = operator[:, inner]
-            self.velocity_response = self.body_operator @ self.body_response
-        self.velocity = operator[:, ~moving] @ wrist[~moving]
-        touched = np.flatnonzero(np.any(operator[:, self.window] != 0.0, axis=1))
-        self.rows = slice(int(touched[0]), int(touched[-1]) + 1)
+            response = body.response * inner[:, None]
+            self.body_path, self.body_response = wrist[self.inner], response[self.inner]
+            self.velocity_response = operator @ response
+        wrist[self.window] = 0.0
+        self.velocity = operator @ wrist
+        key = (self.window.start, self.window.stop)
+        if key not in rows:
+            touched = np.flatnonzero(np.any(operator[:, self.window] != 0.0, axis=1))
+            rows[key] = slice(int(touched[0]), int(touched[-1]) + 1)
+        self.rows = rows[key]
         self.window_operator = operator[self.rows, self.window]
         # submovement edge pieces: C @ [pa, h va, 0, pb, h vb, 0] = fixed + h * moving
         if family.sub_on if onset else family.sub_off:
@@ -510,5 +514,5 @@ class EdgeSpeeds:
                 frames = np.flatnonzero(outside.any(axis=0))
                 body, squared, outside = body[:, frames], squared[:, frames], outside[:, frames, None]
                 pulled = np.where(outside, body * (self.reach / np.sqrt(squared))[..., None] - body, 0.0)
-                velocity += _times(self.body_operator[:, frames], pulled)
+                velocity += _times(self.operator[:, self.inner[frames]], pulled)
         return np.sqrt(np.einsum("kij,kij->ki", velocity, velocity))

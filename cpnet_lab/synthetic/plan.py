@@ -495,7 +495,7 @@ def _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame
         operator = speed_operator(times, options.get("smoothing_radius", _SEGMENT_DEFAULTS["smoothing_radius"]))
     settings = {**_SEGMENT_DEFAULTS, **{k: options[k] for k in _SEGMENT_OPTIONS if k in options}}
     reach = float(sum(_arm_lengths()))
-    family = {}
+    family, window_rows = {}, {}
 
     def fast_speed(side, x, other):
         if family.get("key") != (side, other) or family["via"] is not via_r:
@@ -503,7 +503,7 @@ def _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame
             edges = EdgeFamily(side, profile, other, directions * np.maximum(via_r, 0.0)[:, None], instants,
                                start_t, end_t, directions, goal, times)
             family.update(key=(side, other), via=via_r, speeds={}, edges=edges,
-                          batch=EdgeSpeeds(edges, operator, d0, reach))
+                          batch=EdgeSpeeds(edges, operator, d0, reach, window_rows))
         speeds = family["speeds"]
         if x is not None and x not in speeds:     # x None: only set the family up
             speeds[x] = inside_speed(operator, d0, family["edges"].path(x), reach)
