@@ -143,11 +143,10 @@ def _times(matrix, stack):
 
 def _horner(coefficients, s):
     """Quintics of monomial ``coefficients`` (k, 6, d) at ``s`` (k, m), shape (k, m, d)."""
-    s = s[..., None]
-    value = coefficients[:, None, 5]
-    for power in range(4, -1, -1):
-        value = value * s + coefficients[:, None, power]
-    return value
+    powers = np.empty(s.shape + (6,))
+    powers[..., 0] = 1.0
+    powers[..., 1:] = s[..., None]
+    return np.cumprod(powers, axis=-1) @ coefficients
 
 
 def inside_speed(operator, d0, path, reach: float) -> np.ndarray:
@@ -451,8 +450,9 @@ class EdgeSpeeds:
             wrist = d0 + body.base
             wrist[constant] = _inside(d0 + piece, reach)
             response = body.response * inner[:, None]
-            self.body_path, self.body_response = wrist[self.inner], response[self.inner]
-            self.velocity_response = operator @ response
+            self.body_path = wrist[self.inner]
+            # u1's part of the velocity (all frames) and of the body frames, as one product
+            self.responses = np.concatenate([operator @ response, response[self.inner]])
         wrist[self.window] = 0.0
         self.velocity = operator @ wrist
         key = (self.window.start, self.window.stop)
@@ -503,11 +503,15 @@ class EdgeSpeeds:
         outside = squared > self.reach * self.reach
         if outside.any():
             wrist = np.where(outside[..., None], wrist * (self.reach / np.sqrt(squared))[..., None], wrist)
-        velocity = np.repeat(self.velocity[None], len(x), axis=0) if u1 is None else (
-            self.velocity + _times(self.velocity_response, u1))
+        if u1 is None:
+            velocity = np.repeat(self.velocity[None], len(x), axis=0)
+        else:
+            corrections = _times(self.responses, u1)
+            n = len(self.velocity)
+            velocity = self.velocity + corrections[:, :n]
         velocity[:, self.rows] += _times(self.window_operator, wrist)
         if u1 is not None:                    # body frames beyond the reach sphere: their pull-back's velocity
-            body = self.body_path + _times(self.body_response, u1)
+            body = self.body_path + corrections[:, n:]
             squared = np.einsum("kij,kij->ki", body, body)
             outside = squared > self.reach * self.reach
             if outside.any():
