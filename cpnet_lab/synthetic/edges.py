@@ -224,22 +224,29 @@ class _MovingFirst:
         self.known_part = np.outer(self.end_rows[:, 0], self.p0) + np.outer(self.end_rows[:, 3], self.p1)
         self.velocity_part = np.outer(self.end_rows[:, 1], self.v0)
         self.last = int(np.searchsorted(self.times, self.t1))          # frames before knot 1
+        # with g = 1 / h0: (a, b, c, d) = reduced + (e04 g^2, e05 g, e14 g^3, e15 g^2) and the right-hand
+        # sides free - (g^3, g^4) * known_part - (g^2, g^3) * velocity_part: rows of g, g^2, g^3, g^4
+        e = self.end_rows
+        self.system_offset = np.concatenate([self.reduced.ravel(), self.free[0], self.free[1]])
+        self.system_powers = np.zeros((4, 10))
+        self.system_powers[1, 0], self.system_powers[0, 1] = e[0, 4], e[0, 5]
+        self.system_powers[2, 2], self.system_powers[1, 3] = e[1, 4], e[1, 5]
+        self.system_powers[2, 4:7], self.system_powers[1, 4:7] = -self.known_part[0], -self.velocity_part[0]
+        self.system_powers[3, 7:], self.system_powers[2, 7:] = -self.known_part[1], -self.velocity_part[1]
 
     def head_many(self, t0):
         """For first knot times ``t0`` (k,): ``(u1, head)``, the knot-1 velocity and acceleration (k, 2, d)
         and the spline at the :attr:`last` frames before knot 1 (k, last, d; specified from ``t0`` on).
 
-        :meth:`samples`' 2 x 2 system, written out: rows ``r_i = end_rows[i] / h0^(3 + i)`` times
-        ``(1, h0, h0^2, 1, h0, h0^2)``."""
+        :meth:`samples`' 2 x 2 system, written out: its entries and right-hand sides are polynomials in
+        ``1 / h0`` (:attr:`system_powers`), all evaluated as one product."""
         h = self.t1 - t0
         h2 = h * h
-        jerk, snap = 1.0 / (h2 * h), 1.0 / (h2 * h2)
-        (r00, r01), (r10, r11) = self.reduced
-        e = self.end_rows
-        a, b = r00 + e[0, 4] * h * jerk, r01 + e[0, 5] * h2 * jerk
-        c, d = r10 + e[1, 4] * h * snap, r11 + e[1, 5] * h2 * snap
-        rhs0 = self.free[0] - jerk[:, None] * (self.known_part[0] + h[:, None] * self.velocity_part[0])
-        rhs1 = self.free[1] - snap[:, None] * (self.known_part[1] + h[:, None] * self.velocity_part[1])
+        powers = np.empty((len(h), 4))
+        powers[:] = (1.0 / h)[:, None]
+        entries = self.system_offset + np.cumprod(powers, axis=1) @ self.system_powers
+        a, b, c, d = entries[:, 0], entries[:, 1], entries[:, 2], entries[:, 3]
+        rhs0, rhs1 = entries[:, 4:7], entries[:, 7:]
         det = (a * d - b * c)[:, None]
         v1 = (d[:, None] * rhs0 - b[:, None] * rhs1) / det
         a1 = (a[:, None] * rhs1 - c[:, None] * rhs0) / det
