@@ -18,15 +18,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cpnet_lab import arm
 from cpnet_lab.arm.minimum_jerk import minimum_jerk_spline
 from cpnet_lab.errors import InputError
 from cpnet_lab.recordings import encoding
 from cpnet_lab.recordings import preprocessing
 from cpnet_lab.recordings import readers as recording
 from cpnet_lab.recordings import segmentation
-from cpnet_lab.synthetic.edges import EdgeFamily, detect_edges, inside_speed, speed_operator
-from cpnet_lab.synthetic.grid import FULL_GRID, margin_under
+from cpnet_lab.synthetic import bisection
+from cpnet_lab.synthetic.chain import chain_trajectory
+from cpnet_lab.synthetic.edges import (EdgeFamily, EdgeSpeeds, detect_edges, detect_edges_many, inside_speed,
+                                      speed_operator)
+from cpnet_lab.synthetic.grid import FULL_GRID, margin_of, margin_under
+from cpnet_lab.synthetic.reachability import arm_reachable
 from cpnet_lab.synthetic.sensor import DEFAULT_TARGET, FPS, KinectPlacement, _arm_lengths, rest_wrist
 
 __all__ = ["ReachPlan", "EDGE_PROFILES", "SUBMOVEMENTS", "ROBUST_PLAN_MARGIN", "minimum_jerk_through", "plan_reach", "arm_reachable"]
@@ -400,9 +403,9 @@ def plan_reach(pattern, target=DEFAULT_TARGET, duration: float = 3.2, rest_befor
                             placement, options, iterations, band, operator)
         if found is None or found[0] <= 0:
             continue
-        clean = _frames_from_positions(times, placement.to_camera(found[3]))
-        robust = _robust_margin(clean, encoding.pattern_to_string(bits), options, robust_grid, order,
-                                None if best is None else best[0])
+        camera = placement.to_camera(found[3])
+        robust = _robust_margin(_frames_from_positions(times, camera), encoding.pattern_to_string(bits), options,
+                                robust_grid, order, None if best is None else best[0], (times, camera))
         if best is None or robust > best[0]:
             best = (robust, *found[1:])
         if robust >= robust_margin:
@@ -415,22 +418,26 @@ def plan_reach(pattern, target=DEFAULT_TARGET, duration: float = 3.2, rest_befor
     return ReachPlan(bits, times, wrist, knots_t, knots_p, clean, start_t, end_t - start_t)
 
 
-#: Tries of the edge bisection detected on :class:`~cpnet_lab.synthetic.edges.EdgeFamily` paths (False:
-#: on the exact paths, each built and segmented in full; the same frames, only slower).
+#: Tries of the edge bisection detected in batches on :class:`~cpnet_lab.synthetic.edges.EdgeFamily` paths,
+#: and the chain run on the arrays (:mod:`~cpnet_lab.synthetic.chain`) (False: one try at a time on the
+#: exact paths, each built and segmented in full, and the frame-level chain; the same plans, only slower).
 _FAST_TRIES = True
 
 
-def _robust_margin(clean, code, options, grid, order, floor=None):
+def _robust_margin(clean, code, options, grid, order, floor=None, arrays=None):
     """``min(margin_under(clean, code, options + o) for o in grid)``, or any value <= ``floor`` once one is found.
 
     :func:`plan_reach` takes a candidate only if its margin beats ``floor`` (the best so far, which
     is below the margin that ends the search), so once a setting is at or under it the rest cannot
     matter. ``order`` (indices into ``grid``) is tried in turn and the setting found lowest moved
-    to its front, where the next candidate's margin is likely lowest too.
+    to its front, where the next candidate's margin is likely lowest too. ``arrays`` (times, camera
+    points) of ``clean``: the chain runs on them where :func:`~cpnet_lab.synthetic.chain.chain_trajectory` can.
     """
     lowest, where = float("inf"), None
     for position, index in enumerate(order):
-        value = margin_under(clean, code, {**options, **grid[index]})
+        setting = {**options, **grid[index]}
+        found = chain_trajectory(*arrays, setting) if arrays is not None and _FAST_TRIES else None
+        value = margin_under(clean, code, setting) if found is None else margin_of(found[2], code)
         if value < lowest:
             lowest, where = value, position
         if floor is not None and lowest <= floor:
@@ -488,18 +495,19 @@ def _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame
         operator = speed_operator(times, options.get("smoothing_radius", _SEGMENT_DEFAULTS["smoothing_radius"]))
     settings = {**_SEGMENT_DEFAULTS, **{k: options[k] for k in _SEGMENT_OPTIONS if k in options}}
     reach = float(sum(_arm_lengths()))
-    family = {}
+    family, window_rows = {}, {}
 
     def fast_speed(side, x, other):
         if family.get("key") != (side, other) or family["via"] is not via_r:
             family.clear()
-            family.update(key=(side, other), via=via_r, speeds={}, edges=EdgeFamily(
-                side, profile, other, directions * np.maximum(via_r, 0.0)[:, None], instants, start_t, end_t,
-                directions, goal, times))
+            edges = EdgeFamily(side, profile, other, directions * np.maximum(via_r, 0.0)[:, None], instants,
+                               start_t, end_t, directions, goal, times)
+            family.update(key=(side, other), via=via_r, speeds={}, edges=edges,
+                          batch=EdgeSpeeds(edges, operator, d0, reach, window_rows))
         speeds = family["speeds"]
-        if x not in speeds:
+        if x is not None and x not in speeds:     # x None: only set the family up
             speeds[x] = inside_speed(operator, d0, family["edges"].path(x), reach)
-        return speeds[x]
+        return speeds.get(x)
 
     def detected(side, x, threshold):
         found = None if not _FAST_TRIES else detect_edges(fast_speed(side, x, off_x if side == "onset" else on_x),
@@ -517,25 +525,40 @@ def _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame
     def end_of(x, threshold):
         return detected("offset", x, threshold)[1]
 
+    def batch(side, xs, thresholds):      # many tries at once (None: no run, ask start_of / end_of)
+        fast_speed(side, None, off_x if side == "onset" else on_x)
+        speeds, end = family["batch"].speeds(xs), int(side == "offset")
+        return [[None if f is None else f[end] for f in detect_edges_many(
+            speeds, settings["speed_threshold"] if c is None else c, settings["speed_fraction"],
+            settings["min_moving_frames"])] for c in thresholds]
+
+    def solve(side, *bracket, increasing):
+        one = start_of if side == "onset" else end_of
+        if not _FAST_TRIES:
+            return _solve_centred(one, *bracket, increasing, band=band)
+        return bisection.solve_centred(lambda xs, c: batch(side, xs, c), one, *bracket, increasing, band=band)
+
     best = None
     for _ in range(iterations):
         if sub_on:      # a longer onset starts earlier: the detected start falls as it grows
-            on_x, _ = _solve_centred(start_of, start_frame, 0.12, 0.6, increasing=False, band=band)
+            on_x, _ = solve("onset", start_frame, 0.12, 0.6, increasing=False)
         else:
-            on_x, _ = _solve_centred(start_of, start_frame, -0.15, min(0.25, instants[0] - start_t - 0.05),
-                                      increasing=True, band=band)
+            on_x, _ = solve("onset", start_frame, -0.15, min(0.25, instants[0] - start_t - 0.05), increasing=True)
         if sub_off:     # a longer offset ends later
-            off_x, _ = _solve_centred(end_of, end_frame, 0.12, 0.6, increasing=True, band=band)
+            off_x, _ = solve("offset", end_frame, 0.12, 0.6, increasing=True)
         else:
-            off_x, _ = _solve_centred(end_of, end_frame, max(-0.25, instants[-1] - end_t + 0.05), 0.15,
-                                       increasing=True, band=band)
+            off_x, _ = solve("offset", end_frame, max(-0.25, instants[-1] - end_t + 0.05), 0.15, increasing=True)
         knots_t, knots_p, wrist, _ = path_of(on_x, off_x, via_r)
-        processed = _pipeline(_frames_from_positions(times, placement.to_camera(wrist)), options)
-        trajectory = processed.trajectory
+        camera = placement.to_camera(wrist)
+        found = chain_trajectory(times, camera, options) if _FAST_TRIES else None
+        if found is None:
+            processed = _pipeline(_frames_from_positions(times, camera), options)
+            found = processed.segment.start, processed.segment.end, processed.trajectory
+        detected_start, detected_end, trajectory = found
         reach_len = float(np.linalg.norm(trajectory[-1]))
         reference = fractions * reach_len
         achieved = np.linalg.norm(trajectory[1:-1], axis=1)
-        on_time = processed.segment.start == start_frame and processed.segment.end == end_frame
+        on_time = detected_start == start_frame and detected_end == end_frame
         score = float(np.min(want * (achieved - reference) / margins)) / (reach_len / 10)
         if on_time and (best is None or score > best[0]):
             best = (score, knots_t, knots_p, wrist, trajectory)
@@ -591,60 +614,3 @@ def _build_path(profile, on_x, off_x, via_r, directions, instants, times, start_
     knots_t = np.array([*knots_t, *body_t, last_t])
     knots_p = np.vstack([*knots_p, *body_p, goal])
     return knots_t, knots_p, _inside_reach(d0 + path)
-
-
-def arm_reachable(wrist, use_ik: bool = True, tolerance: float = 1e-6,
-                  ik_residual: float = 1e-3) -> np.ndarray:
-    """Which wrist positions the human arm can reach.
-
-    Geometric test: the distance from the shoulder must lie in the shell from
-    the inner radius (set by the elbow-flexion limit of
-    :data:`~cpnet_lab.arm.HUMAN_ARM`) to ``L_u + L_f``, each bound
-    widened by ``tolerance``; with ``use_ik`` also position IK
-    (:func:`cpnet_lab.arm.solve_ik`, from q = 0, within all joint limits)
-    must converge or leave a position residual of at most ``ik_residual``.
-
-    Parameters
-    ----------
-    wrist : array_like, shape (n, 3) or (3,)
-        Wrist positions in the shoulder frame (x forward, y left, z up), metres.
-    use_ik : bool, optional
-        Also require position IK within the joint limits (default True).
-    tolerance : float, optional
-        Slack on both radii of the geometric shell, metres (default 1e-6 m = 1 µm:
-        only rounding; D0, the fully stretched arm, lies exactly on the outer radius).
-    ik_residual : float, optional
-        Largest accepted IK position error when the solver stops short, metres
-        (default 1e-3 m = 1 mm: damped least squares can stall a fraction of a
-        millimetre short near full extension; far below the Kinect's error).
-
-    Returns
-    -------
-    numpy.ndarray, shape (n,), bool
-        True where the position is reachable.
-
-    Raises
-    ------
-    InputError
-        ``wrist`` is not of shape (n, 3) or (3,), or holds NaN/inf.
-    """
-    given = np.asarray(wrist, dtype=float)
-    if given.ndim not in (1, 2) or given.shape[-1] != 3 or not np.all(np.isfinite(given)):
-        raise InputError(f"wrist must be finite positions of shape (n, 3) or (3,) in metres, got shape "
-                         f"{given.shape}")
-    wrist = given.reshape(-1, 3)
-    upper, fore = _arm_lengths()
-    elbow = arm.HUMAN_ARM.joints[2]
-    inner_angle = np.pi - float(elbow.upper)  # largest flexion leaves this angle between the segments
-    inner = np.sqrt(upper ** 2 + fore ** 2 - 2 * upper * fore * np.cos(inner_angle))
-    distance = np.linalg.norm(wrist, axis=1)
-    ok = (distance <= upper + fore + tolerance) & (distance >= inner - tolerance)
-    if use_ik and ok.any():
-        result = arm.solve_ik(arm.HUMAN_ARM, wrist, q0=np.zeros(arm.HUMAN_ARM.nq),
-                                     tol=1e-4, seed=0)
-        # near full extension (D0 itself is a singular, fully stretched pose) damped least squares
-        # can stall a fraction of a millimetre short; ik_residual (1 mm) is far below the Kinect's error
-        ok &= np.asarray(result.converged, dtype=bool) | (np.asarray(result.position_error) <= ik_residual)
-    return ok
-
-
