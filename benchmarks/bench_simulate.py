@@ -85,7 +85,8 @@ def main(argv=None) -> int:
     if done.returncode != 0:
         print(done.stdout, done.stderr, file=sys.stderr)
     median, worst = statistics.median(walls), max(walls)
-    rows.append(["(all)", f"median / worst of {len(walls)}", median, statistics.median(cpus), ""])
+    rows.append(["(all)", f"median of {len(walls)}", median, statistics.median(cpus), ""])
+    rows.append(["(all)", f"worst of {len(walls)}", worst, max(cpus), ""])
     rows.append(["make raw-data --check", "13 recordings, 24-setting acceptance", raw_wall, "",
                  "matches MANIFEST" if done.returncode == 0 else f"FAILED (exit {done.returncode})"])
     notes = (f"simulate_reach at its default acceptance, seed 1, each code in a fresh interpreter. Goal <= 1 s a "
