@@ -162,7 +162,7 @@ def minimum_jerk_samples(knot_times, knot_points, times, start_velocity=None, en
     Raises
     ------
     InputError
-        Mismatched shapes, fewer than two knots, or times that do not increase.
+        As :func:`minimum_jerk_spline`.
 
     Examples
     --------
