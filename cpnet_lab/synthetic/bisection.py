@@ -10,6 +10,9 @@ tries are asked for in batches:
   tree below its current interval; all of them are tried at once and the bisection then walks
   the tree with the same comparisons (the midpoints are computed by the same expression from
   the same bounds, so they are the same numbers);
+* a bisection whose rounds have all gone the same way (the wanted frame lies beyond one end of
+  the bracket, or near it) is likely to keep going that way: its remaining rounds along that
+  line are one batch, and where it turns the trees take over again;
 * the two end searches of :func:`solve_centred` run in lockstep, and its ``samples`` points are
   one batch for every threshold.
 
@@ -32,6 +35,16 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["solve_monotone", "solve_centred"]
+
+
+def _line(a: float, b: float, count: int, up: bool) -> list:
+    """Midpoints of ``count`` bisection rounds below [a, b] that all keep the upper half (``up``) or the lower."""
+    midpoints = []
+    for _ in range(count):
+        middle = 0.5 * (a + b)
+        midpoints.append(middle)
+        a, b = (middle, b) if up else (a, middle)
+    return midpoints
 
 
 def _tree(a: float, b: float, depth: int) -> list:
@@ -101,22 +114,30 @@ def solve_monotone(batch, one, want_frame: int, low: float, high: float, increas
     >>> solve_monotone(batch, falling, 60, 0.0, 1.0, increasing=False)[1]
     60
     """
-    best, done = None, 0
+    best, done, first, turned = None, 0, None, False
     while done < rounds:
-        levels = min(depth, rounds - done)
-        midpoints = _tree(low, high, levels)
-        tries, i = _Tries(batch, one, midpoints, (None,)), 0
-        for _ in range(levels):
-            x, frame = midpoints[i], tries.frame(i)
+        straight = first is not None and not turned        # every round so far went the same way
+        levels = rounds - done if straight else min(depth, rounds - done)
+        points = _line(low, high, levels, first) if straight else _tree(low, high, levels)
+        tries, i = _Tries(batch, one, points, (None,)), 0
+        for level in range(levels):
+            x, frame = points[i], tries.frame(i)
+            done += 1
             if best is None or abs(frame - want_frame) < abs(best[1] - want_frame):
                 best = (x, frame)
             if frame == want_frame:
                 return best
-            if (frame < want_frame) == increasing:
+            up = (frame < want_frame) == increasing
+            if up:
                 low, i = x, 2 * i + 2
             else:
                 high, i = x, 2 * i + 1
-        done += levels
+            first = up if first is None else first
+            turned = turned or up != first
+            if straight:
+                if turned:                                   # the line is left: trees from here on
+                    break
+                i = level + 1
     return best
 
 

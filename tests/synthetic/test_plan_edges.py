@@ -205,6 +205,24 @@ def test_batched_bisections_make_the_same_decisions_as_one_try_at_a_time():
                                            depth=depth, end_depth=end_depth) == expected
 
 
+def test_a_bisection_that_keeps_going_one_way_asks_its_remaining_rounds_as_one_batch():
+    """A wanted frame beyond either end of the bracket: a tree of 3 rounds, then the other 17 at once."""
+    from cpnet_lab.synthetic import bisection
+
+    rng = make_rng(9)
+    for increasing in (True, False):
+        one, _ = _stepped(rng, increasing)
+        for want in (-5, 60):
+            sizes = []
+
+            def batch(xs, thresholds):
+                sizes.append(len(xs))
+                return [[one(x, c) for x in xs] for c in thresholds]
+            expected = plan._solve_monotone(lambda x: one(x), want, 0.2, 0.8, increasing)
+            assert bisection.solve_monotone(batch, one, want, 0.2, 0.8, increasing) == expected
+            assert sizes == [7, 17]
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("code", ["010101011", "111101111", "010000000", "011111111", "101010100"])
 def test_fast_tries_plan_the_same_reach_as_exact_ones_on_more_codes(code, monkeypatch):
