@@ -113,13 +113,13 @@ def detect_edges_many(speeds, threshold: float, fraction: float, min_frames: int
     [(1, 4), None]
     """
     speeds = np.asarray(speeds, dtype=float)
-    moving = speeds > np.maximum(threshold, fraction * speeds.max(axis=1))[:, None]
+    moving = speeds > np.maximum(threshold, fraction * np.maximum.reduce(speeds, axis=1))[:, None]
     full = moving[:, min_frames - 1:].copy()              # full[:, i]: frames i .. i + min_frames - 1 all move
     for shift in range(min_frames - 1):
         full &= moving[:, shift:moving.shape[1] - min_frames + 1 + shift]
-    found = full.any(axis=1).tolist()
-    first = np.argmax(full, axis=1).tolist()
-    last = (full.shape[1] - np.argmax(full[:, ::-1], axis=1) + min_frames - 2).tolist()
+    found = np.logical_or.reduce(full, axis=1).tolist()
+    first = full.argmax(axis=1).tolist()
+    last = (full.shape[1] + min_frames - 2 - full[:, ::-1].argmax(axis=1)).tolist()
     return [(a, b) if ok else None for ok, a, b in zip(found, first, last)]
 
 
@@ -141,8 +141,13 @@ def _times(matrix, stack):
     return (matrix @ stack.transpose(1, 0, 2).reshape(b, k * d)).reshape(-1, k, d).transpose(1, 0, 2)
 
 
+def _unit(s):
+    """``s`` clipped to [0, 1], in place."""
+    return np.minimum(np.maximum(s, 0.0, out=s), 1.0, out=s)
+
+
 def _horner(coefficients, s):
-    """Quintics of monomial ``coefficients`` (k, 6, d) at ``s`` (k, m), shape (k, m, d)."""
+    """Quintics of monomial ``coefficients`` (k, 6, d), or (6, d) for all, at ``s`` (k, m), shape (k, m, d)."""
     powers = np.empty(s.shape + (6,))
     powers[..., 0] = 1.0
     powers[..., 1:] = s[..., None]
@@ -233,6 +238,7 @@ class _MovingFirst:
         self.system_powers[2, 2], self.system_powers[1, 3] = e[1, 4], e[1, 5]
         self.system_powers[2, 4:7], self.system_powers[1, 4:7] = -self.known_part[0], -self.velocity_part[0]
         self.system_powers[3, 7:], self.system_powers[2, 7:] = -self.known_part[1], -self.velocity_part[1]
+        self.adjugate_order, self.adjugate_signs = [3, 1, 2, 0], np.array([[1.0, -1.0], [-1.0, 1.0]])
 
     def head_many(self, t0):
         """For first knot times ``t0`` (k,): ``(u1, head)``, the knot-1 velocity and acceleration (k, 2, d)
@@ -241,18 +247,18 @@ class _MovingFirst:
         :meth:`samples`' 2 x 2 system, written out: its entries and right-hand sides are polynomials in
         ``1 / h0`` (:attr:`system_powers`), all evaluated as one product."""
         h = self.t1 - t0
-        h2 = h * h
         powers = np.empty((len(h), 4))
         powers[:] = (1.0 / h)[:, None]
         entries = self.system_offset + np.cumprod(powers, axis=1) @ self.system_powers
-        a, b, c, d = entries[:, 0], entries[:, 1], entries[:, 2], entries[:, 3]
-        rhs0, rhs1 = entries[:, 4:7], entries[:, 7:]
-        det = (a * d - b * c)[:, None]
-        v1 = (d[:, None] * rhs0 - b[:, None] * rhs1) / det
-        a1 = (a[:, None] * rhs1 - c[:, None] * rhs0) / det
-        coefficients = (self.fixed + h[:, None, None] * self.moving + _COEFFICIENTS[:, 4, None] * (h[:, None] * v1)[:, None]
-                        + _COEFFICIENTS[:, 5, None] * (h2[:, None] * a1)[:, None])
-        return np.stack([v1, a1], axis=1), _horner(coefficients, (self.times[:self.last] - t0[:, None]) / h[:, None])
+        # the inverse of [[a, b], [c, d]] times det, and the right-hand sides, as arrays (k, 2, 2), (k, 2, 3)
+        adjugate = entries[:, self.adjugate_order].reshape(-1, 2, 2) * self.adjugate_signs
+        det = (entries[:, 0] * entries[:, 3] - entries[:, 1] * entries[:, 2])[:, None, None]
+        u1 = adjugate @ entries[:, 4:].reshape(-1, 2, 3) / det           # velocity, acceleration at knot 1
+        scales = np.empty((len(h), 2, 1))
+        scales[:, 0, 0] = h
+        scales[:, 1, 0] = h * h
+        coefficients = self.fixed + h[:, None, None] * self.moving + _COEFFICIENTS[:, 4:] @ (scales * u1)
+        return u1, _horner(coefficients, (self.times[:self.last] - t0[:, None]) / h[:, None])
 
     def samples(self, t0: float) -> np.ndarray:
         h0 = self.t1 - t0
@@ -482,22 +488,20 @@ class EdgeSpeeds:
                 begin, duration, t_start = family.instants[0] - x, x, family.instants[0]
                 h = t_start - begin
                 piece = _horner(self.piece_fixed + h[:, None, None] * self.piece_moving,
-                                np.clip((t - begin[:, None]) / duration[:, None], 0.0, 1.0))
+                                _unit((t - begin[:, None]) / duration[:, None]))
                 return None, piece                            # the window is the onset piece
             t_start = family.start_t + x
-            s = np.clip((t - (t_start - family.lead)[:, None]) / family.lead, 0.0, 1.0)
-            piece = _horner(np.broadcast_to(family.on_coefficients, (len(x), 6, 3)), s)
+            piece = _horner(family.on_coefficients, _unit((t - (t_start - family.lead)[:, None]) / family.lead))
             u1, head = family.body.head_many(t_start)
             return u1, np.where((t <= t_start[:, None])[..., None], piece, head)
         if family.sub_off:
             t_end = family.instants[-1]
             h = (t_end + x) - t_end
             piece = _horner(self.piece_fixed + h[:, None, None] * self.piece_moving,
-                            np.clip((t - t_end) / x[:, None], 0.0, 1.0))
+                            _unit((t - t_end) / x[:, None]))
             return None, piece
         t_end = family.end_t + x
-        s = np.clip((t - t_end[:, None]) / family.lag, 0.0, 1.0)
-        piece = _horner(np.broadcast_to(family.off_coefficients, (len(x), 6, 3)), s)
+        piece = _horner(family.off_coefficients, _unit((t - t_end[:, None]) / family.lag))
         u1, head = family.body.head_many(t_end)
         return u1, np.where((t >= t_end[:, None])[..., None], piece, head)
 
