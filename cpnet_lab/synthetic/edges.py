@@ -189,36 +189,30 @@ class _MovingFirst:
     ``t0`` on (earlier frames are left unspecified).
     """
 
-    def __init__(self, knot_times, knot_points, start_velocity, end_velocity, times):
+    def __init__(self, knot_times, knot_points, start_velocity, end_velocity, times, setups=None):
         t = np.asarray(knot_times, dtype=float)[None]
         p = np.asarray(knot_points, dtype=float)[None]
         m = p.shape[1] - 1
         self.times, self.t1 = times, float(t[0, 1])
         self.p0, self.v0, self.p1 = p[0, 0], np.asarray(start_velocity, dtype=float), p[0, 1]
-        state = _knot_state(t, p, start_velocity, end_velocity)[0]       # only its known rows are used
-        _, unknown, known = _layout(m)
-        system = _continuity_system(t)[0]
-        h1 = float(t[0, 2] - t[0, 1])
-        scale = np.array([1.0, h1, h1 * h1, 1.0, h1, h1 * h1])
-        system[:2] = 0.0                                   # the knot-1 rows without their interval-0 part
-        system[0, 3:9] = -_HIGHER[0] * scale / h1 ** 3
-        system[1, 3:9] = -_HIGHER[2] * scale / h1 ** 4
-        lhs, rhs = system[:, unknown], -(system[:, known] @ state[known])
+        state = np.zeros((3 * (m + 1), p.shape[2]))          # the known rows: positions, end velocities
+        state[0::3] = p[0]
+        state[1], state[3 * m + 1] = start_velocity, end_velocity
+        key = (t.tobytes(), times.tobytes())
+        setups = {} if setups is None else setups
+        if key not in setups:
+            setups[key] = self._setup(t, m, times)
+        unknown, known_system, lhs, coupling, self.reduced, self.response = setups[key]
+        rhs = -(known_system @ state[~unknown])
         if m > 2:
-            eliminated = np.linalg.solve(lhs[2:, 2:], np.concatenate([lhs[2:, :2], rhs[2:]], axis=1))
-            coupling, offset = eliminated[:, :2], eliminated[:, 2:]
-            self.reduced = lhs[:2, :2] - lhs[:2, 2:] @ coupling
+            offset = np.linalg.solve(lhs[2:, 2:], rhs[2:])
             self.free = rhs[:2] - lhs[:2, 2:] @ offset
         else:
-            coupling, offset = np.zeros((0, 2)), np.zeros((0, p.shape[2]))
-            self.reduced, self.free = lhs[:2, :2], rhs[:2]
+            offset, self.free = np.zeros((0, p.shape[2])), rhs[:2]
         # the body on the fixed intervals: the knot-1 velocity and acceleration u1 = 0 plus unit responses
         base = state.copy()
         base[unknown] = np.concatenate([np.zeros((2, p.shape[2])), offset])
-        units = np.zeros((3 * (m + 1), 2))
-        units[unknown] = np.concatenate([np.eye(2), -coupling])
         self.base = _sample(t, base[None], times)[0]
-        self.response = _sample(t, units[None], times)[0]
         # per try: jerk and snap rows of interval 0's end (times 1/h0^3, 1/h0^4), and its quintic
         # C @ [p0, h0 v0, 0, p1, h0 v1, h0^2 a1] = fixed + h0 * moving + C[:, 4:] @ (h0, h0^2) * u1
         self.end_rows = _HIGHER[[1, 3]]
@@ -239,6 +233,29 @@ class _MovingFirst:
         self.system_powers[2, 4:7], self.system_powers[1, 4:7] = -self.known_part[0], -self.velocity_part[0]
         self.system_powers[3, 7:], self.system_powers[2, 7:] = -self.known_part[1], -self.velocity_part[1]
         self.adjugate_order, self.adjugate_signs = [3, 1, 2, 0], np.array([[1.0, -1.0], [-1.0, 1.0]])
+
+    @staticmethod
+    def _setup(t, m, times):
+        """What depends on the knot times only: (unknown rows as a mask, the known rows' part of the system,
+        the unknowns' part, the coupling of the other unknowns to u1, the reduced 2 x 2 part, u1's response)."""
+        _, unknown, known = _layout(m)
+        system = _continuity_system(t)[0]
+        h1 = float(t[0, 2] - t[0, 1])
+        scale = np.array([1.0, h1, h1 * h1, 1.0, h1, h1 * h1])
+        system[:2] = 0.0                                   # the knot-1 rows without their interval-0 part
+        system[0, 3:9] = -_HIGHER[0] * scale / h1 ** 3
+        system[1, 3:9] = -_HIGHER[2] * scale / h1 ** 4
+        lhs = system[:, unknown]
+        if m > 2:
+            coupling = np.linalg.solve(lhs[2:, 2:], lhs[2:, :2])
+            reduced = lhs[:2, :2] - lhs[:2, 2:] @ coupling
+        else:
+            coupling, reduced = np.zeros((0, 2)), lhs[:2, :2]
+        units = np.zeros((3 * (m + 1), 2))
+        units[unknown] = np.concatenate([np.eye(2), -coupling])
+        mask = np.zeros(3 * (m + 1), dtype=bool)
+        mask[unknown] = True
+        return mask, system[:, known], lhs, coupling, reduced, _sample(t, units[None], times)[0]
 
     def head_many(self, t0):
         """For first knot times ``t0`` (k,): ``(u1, head)``, the knot-1 velocity and acceleration (k, 2, d)
@@ -279,10 +296,10 @@ class _MovingFirst:
 class _MovingLast:
     """:class:`_MovingFirst` in reversed time: the spline's last knot time moves."""
 
-    def __init__(self, knot_times, knot_points, start_velocity, end_velocity, times):
+    def __init__(self, knot_times, knot_points, start_velocity, end_velocity, times, setups=None):
         self.reversed = _MovingFirst(-np.asarray(knot_times, dtype=float)[::-1], np.asarray(knot_points)[::-1],
                                      -np.asarray(end_velocity, dtype=float), -np.asarray(start_velocity, dtype=float),
-                                     -times[::-1])
+                                     -times[::-1], setups)
 
         self.last = self.reversed.last                                # frames after the next-to-last knot
         self.base, self.response = self.reversed.base[::-1], self.reversed.response[::-1]
@@ -324,9 +341,13 @@ class EdgeFamily:
         Target relative to D0, m.
     times : numpy.ndarray, shape (n,)
         Frame times, s.
+    setups : dict, optional
+        Cache of the moving body spline's set-up, which depends on its knot times only (the same
+        ones recur whenever the fixed edge takes a value again); shared by the families of one
+        set of frame times.
     """
 
-    def __init__(self, side, profile, other, via, instants, start_t, end_t, directions, goal, times):
+    def __init__(self, side, profile, other, via, instants, start_t, end_t, directions, goal, times, setups=None):
         onset, offset = profile
         self.side, self.times = side, times
         self.sub_on, self.sub_off = onset[0] == "submovement", offset[0] == "submovement"
@@ -365,10 +386,10 @@ class EdgeFamily:
             placeholder = list(body_t)
             if side == "onset":
                 placeholder[0] = instants[0] - 0.1
-                self.body = _MovingFirst(placeholder, np.vstack(body_p), v_start, v_end, times)
+                self.body = _MovingFirst(placeholder, np.vstack(body_p), v_start, v_end, times, setups)
             else:
                 placeholder[-1] = instants[-1] + 0.1
-                self.body = _MovingLast(placeholder, np.vstack(body_p), v_start, v_end, times)
+                self.body = _MovingLast(placeholder, np.vstack(body_p), v_start, v_end, times, setups)
         else:
             self.body = None
             self.body_samples = minimum_jerk_samples(np.array(body_t, dtype=float), np.vstack(body_p), times,

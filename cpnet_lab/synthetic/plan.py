@@ -495,13 +495,13 @@ def _plan_edges(profile, times, instants, start_t, end_t, start_frame, end_frame
         operator = speed_operator(times, options.get("smoothing_radius", _SEGMENT_DEFAULTS["smoothing_radius"]))
     settings = {**_SEGMENT_DEFAULTS, **{k: options[k] for k in _SEGMENT_OPTIONS if k in options}}
     reach = float(sum(_arm_lengths()))
-    family, window_rows = {}, {}
+    family, window_rows, setups = {}, {}, {}
 
     def fast_speed(side, x, other):
         if family.get("key") != (side, other) or family["via"] is not via_r:
             family.clear()
             edges = EdgeFamily(side, profile, other, directions * np.maximum(via_r, 0.0)[:, None], instants,
-                               start_t, end_t, directions, goal, times)
+                               start_t, end_t, directions, goal, times, setups)
             family.update(key=(side, other), via=via_r, speeds={}, edges=edges,
                           batch=EdgeSpeeds(edges, operator, d0, reach, window_rows))
         speeds = family["speeds"]

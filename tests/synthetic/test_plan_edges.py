@@ -230,3 +230,22 @@ def test_fast_tries_plan_the_same_reach_as_exact_ones_on_more_codes(code, monkey
     fast = plan.plan_reach(code)
     monkeypatch.setattr(plan, "_FAST_TRIES", False)
     assert _plans_equal(fast, plan.plan_reach(code))
+
+
+@pytest.mark.parametrize("side", ["onset", "offset"])
+def test_edge_families_share_the_body_set_up_of_their_knot_times(side):
+    """A brisk family whose fixed edge takes a value again reuses the body's set-up: same paths and speeds."""
+    times, start_t, end_t, instants, goal, directions, via_r = _geometry()
+    profile, d0 = PROFILES["brisk"], rest_wrist()
+    moving, other = RANGES[("brisk", side)]
+    operator, reach, setups = edges.speed_operator(times, 7), float(sum(_arm_lengths())), {}
+    xs = np.linspace(moving[0], moving[-1], 9)
+    for radii in (via_r, via_r * 1.02, via_r + 0.01):
+        arguments = (side, profile, other, directions * radii[:, None], instants, start_t, end_t, directions, goal,
+                     times)
+        shared, alone = edges.EdgeFamily(*arguments, setups), edges.EdgeFamily(*arguments)
+        assert len(setups) == 1
+        for x in xs:
+            assert shared.path(x) == pytest.approx(alone.path(x), abs=1e-13)
+        assert edges.EdgeSpeeds(shared, operator, d0, reach).speeds(xs) == pytest.approx(
+            edges.EdgeSpeeds(alone, operator, d0, reach).speeds(xs), abs=1e-13)
