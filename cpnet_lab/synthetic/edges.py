@@ -343,8 +343,8 @@ class EdgeFamily:
         Frame times, s.
     setups : dict, optional
         Cache of the moving body spline's set-up, which depends on its knot times only (the same
-        ones recur whenever the fixed edge takes a value again); shared by the families of one
-        set of frame times.
+        ones recur whenever the fixed edge takes a value again), and of a fixed body's samples
+        (the same for both edges of one set of via points); shared by the families of a plan.
     """
 
     def __init__(self, side, profile, other, via, instants, start_t, end_t, directions, goal, times, setups=None):
@@ -392,8 +392,13 @@ class EdgeFamily:
                 self.body = _MovingLast(placeholder, np.vstack(body_p), v_start, v_end, times, setups)
         else:
             self.body = None
-            self.body_samples = minimum_jerk_samples(np.array(body_t, dtype=float), np.vstack(body_p), times,
-                                                     v_start, v_end)
+            body_t, body_p = np.array(body_t, dtype=float), np.vstack(body_p)
+            key = tuple(np.asarray(v, dtype=float).tobytes() for v in (body_t, body_p, v_start, v_end, times))
+            setups = {} if setups is None else setups
+            if key not in setups:              # the onset's and the offset's families of one set of via points
+                setups[key] = minimum_jerk_samples(body_t, body_p, times, v_start, v_end)
+                setups[key].flags.writeable = False
+            self.body_samples = setups[key]
 
     def _onset_samples(self, x):
         """(onset knot time, onset piece at the frames up to it)."""

@@ -249,3 +249,15 @@ def test_edge_families_share_the_body_set_up_of_their_knot_times(side):
             assert shared.path(x) == pytest.approx(alone.path(x), abs=1e-13)
         assert edges.EdgeSpeeds(shared, operator, d0, reach).speeds(xs) == pytest.approx(
             edges.EdgeSpeeds(alone, operator, d0, reach).speeds(xs), abs=1e-13)
+
+
+def test_the_onset_and_offset_families_of_one_set_of_via_points_share_a_fixed_body():
+    times, start_t, end_t, instants, goal, directions, via_r = _geometry()
+    profile, setups, via = PROFILES["submovement"], {}, directions * via_r[:, None]
+    for side in ("onset", "offset"):
+        moving, other = RANGES[("submovement", side)]
+        arguments = (side, profile, other, via, instants, start_t, end_t, directions, goal, times)
+        shared, alone = edges.EdgeFamily(*arguments, setups), edges.EdgeFamily(*arguments)
+        assert len(setups) == 1
+        for x in moving:
+            assert np.array_equal(shared.path(x), alone.path(x))
