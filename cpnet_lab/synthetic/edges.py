@@ -113,13 +113,13 @@ def detect_edges_many(speeds, threshold: float, fraction: float, min_frames: int
     [(1, 4), None]
     """
     speeds = np.asarray(speeds, dtype=float)
-    moving = speeds > np.maximum(threshold, fraction * speeds.max(axis=1))[:, None]
+    moving = speeds > np.maximum(threshold, fraction * np.maximum.reduce(speeds, axis=1))[:, None]
     full = moving[:, min_frames - 1:].copy()              # full[:, i]: frames i .. i + min_frames - 1 all move
     for shift in range(min_frames - 1):
         full &= moving[:, shift:moving.shape[1] - min_frames + 1 + shift]
-    found = full.any(axis=1).tolist()
-    first = np.argmax(full, axis=1).tolist()
-    last = (full.shape[1] - np.argmax(full[:, ::-1], axis=1) + min_frames - 2).tolist()
+    found = np.logical_or.reduce(full, axis=1).tolist()
+    first = full.argmax(axis=1).tolist()
+    last = (full.shape[1] + min_frames - 2 - full[:, ::-1].argmax(axis=1)).tolist()
     return [(a, b) if ok else None for ok, a, b in zip(found, first, last)]
 
 
@@ -141,8 +141,13 @@ def _times(matrix, stack):
     return (matrix @ stack.transpose(1, 0, 2).reshape(b, k * d)).reshape(-1, k, d).transpose(1, 0, 2)
 
 
+def _unit(s):
+    """``s`` clipped to [0, 1], in place."""
+    return np.minimum(np.maximum(s, 0.0, out=s), 1.0, out=s)
+
+
 def _horner(coefficients, s):
-    """Quintics of monomial ``coefficients`` (k, 6, d) at ``s`` (k, m), shape (k, m, d)."""
+    """Quintics of monomial ``coefficients`` (k, 6, d), or (6, d) for all, at ``s`` (k, m), shape (k, m, d)."""
     powers = np.empty(s.shape + (6,))
     powers[..., 0] = 1.0
     powers[..., 1:] = s[..., None]
@@ -184,36 +189,30 @@ class _MovingFirst:
     ``t0`` on (earlier frames are left unspecified).
     """
 
-    def __init__(self, knot_times, knot_points, start_velocity, end_velocity, times):
+    def __init__(self, knot_times, knot_points, start_velocity, end_velocity, times, setups=None):
         t = np.asarray(knot_times, dtype=float)[None]
         p = np.asarray(knot_points, dtype=float)[None]
         m = p.shape[1] - 1
         self.times, self.t1 = times, float(t[0, 1])
         self.p0, self.v0, self.p1 = p[0, 0], np.asarray(start_velocity, dtype=float), p[0, 1]
-        state = _knot_state(t, p, start_velocity, end_velocity)[0]       # only its known rows are used
-        _, unknown, known = _layout(m)
-        system = _continuity_system(t)[0]
-        h1 = float(t[0, 2] - t[0, 1])
-        scale = np.array([1.0, h1, h1 * h1, 1.0, h1, h1 * h1])
-        system[:2] = 0.0                                   # the knot-1 rows without their interval-0 part
-        system[0, 3:9] = -_HIGHER[0] * scale / h1 ** 3
-        system[1, 3:9] = -_HIGHER[2] * scale / h1 ** 4
-        lhs, rhs = system[:, unknown], -(system[:, known] @ state[known])
+        state = np.zeros((3 * (m + 1), p.shape[2]))          # the known rows: positions, end velocities
+        state[0::3] = p[0]
+        state[1], state[3 * m + 1] = start_velocity, end_velocity
+        key = (t.tobytes(), times.tobytes())
+        setups = {} if setups is None else setups
+        if key not in setups:
+            setups[key] = self._setup(t, m, times)
+        unknown, known_system, lhs, coupling, self.reduced, self.response = setups[key]
+        rhs = -(known_system @ state[~unknown])
         if m > 2:
-            eliminated = np.linalg.solve(lhs[2:, 2:], np.concatenate([lhs[2:, :2], rhs[2:]], axis=1))
-            coupling, offset = eliminated[:, :2], eliminated[:, 2:]
-            self.reduced = lhs[:2, :2] - lhs[:2, 2:] @ coupling
+            offset = np.linalg.solve(lhs[2:, 2:], rhs[2:])
             self.free = rhs[:2] - lhs[:2, 2:] @ offset
         else:
-            coupling, offset = np.zeros((0, 2)), np.zeros((0, p.shape[2]))
-            self.reduced, self.free = lhs[:2, :2], rhs[:2]
+            offset, self.free = np.zeros((0, p.shape[2])), rhs[:2]
         # the body on the fixed intervals: the knot-1 velocity and acceleration u1 = 0 plus unit responses
         base = state.copy()
         base[unknown] = np.concatenate([np.zeros((2, p.shape[2])), offset])
-        units = np.zeros((3 * (m + 1), 2))
-        units[unknown] = np.concatenate([np.eye(2), -coupling])
         self.base = _sample(t, base[None], times)[0]
-        self.response = _sample(t, units[None], times)[0]
         # per try: jerk and snap rows of interval 0's end (times 1/h0^3, 1/h0^4), and its quintic
         # C @ [p0, h0 v0, 0, p1, h0 v1, h0^2 a1] = fixed + h0 * moving + C[:, 4:] @ (h0, h0^2) * u1
         self.end_rows = _HIGHER[[1, 3]]
@@ -233,6 +232,30 @@ class _MovingFirst:
         self.system_powers[2, 2], self.system_powers[1, 3] = e[1, 4], e[1, 5]
         self.system_powers[2, 4:7], self.system_powers[1, 4:7] = -self.known_part[0], -self.velocity_part[0]
         self.system_powers[3, 7:], self.system_powers[2, 7:] = -self.known_part[1], -self.velocity_part[1]
+        self.adjugate_order, self.adjugate_signs = [3, 1, 2, 0], np.array([[1.0, -1.0], [-1.0, 1.0]])
+
+    @staticmethod
+    def _setup(t, m, times):
+        """What depends on the knot times only: (unknown rows as a mask, the known rows' part of the system,
+        the unknowns' part, the coupling of the other unknowns to u1, the reduced 2 x 2 part, u1's response)."""
+        _, unknown, known = _layout(m)
+        system = _continuity_system(t)[0]
+        h1 = float(t[0, 2] - t[0, 1])
+        scale = np.array([1.0, h1, h1 * h1, 1.0, h1, h1 * h1])
+        system[:2] = 0.0                                   # the knot-1 rows without their interval-0 part
+        system[0, 3:9] = -_HIGHER[0] * scale / h1 ** 3
+        system[1, 3:9] = -_HIGHER[2] * scale / h1 ** 4
+        lhs = system[:, unknown]
+        if m > 2:
+            coupling = np.linalg.solve(lhs[2:, 2:], lhs[2:, :2])
+            reduced = lhs[:2, :2] - lhs[:2, 2:] @ coupling
+        else:
+            coupling, reduced = np.zeros((0, 2)), lhs[:2, :2]
+        units = np.zeros((3 * (m + 1), 2))
+        units[unknown] = np.concatenate([np.eye(2), -coupling])
+        mask = np.zeros(3 * (m + 1), dtype=bool)
+        mask[unknown] = True
+        return mask, system[:, known], lhs, coupling, reduced, _sample(t, units[None], times)[0]
 
     def head_many(self, t0):
         """For first knot times ``t0`` (k,): ``(u1, head)``, the knot-1 velocity and acceleration (k, 2, d)
@@ -241,18 +264,18 @@ class _MovingFirst:
         :meth:`samples`' 2 x 2 system, written out: its entries and right-hand sides are polynomials in
         ``1 / h0`` (:attr:`system_powers`), all evaluated as one product."""
         h = self.t1 - t0
-        h2 = h * h
         powers = np.empty((len(h), 4))
         powers[:] = (1.0 / h)[:, None]
         entries = self.system_offset + np.cumprod(powers, axis=1) @ self.system_powers
-        a, b, c, d = entries[:, 0], entries[:, 1], entries[:, 2], entries[:, 3]
-        rhs0, rhs1 = entries[:, 4:7], entries[:, 7:]
-        det = (a * d - b * c)[:, None]
-        v1 = (d[:, None] * rhs0 - b[:, None] * rhs1) / det
-        a1 = (a[:, None] * rhs1 - c[:, None] * rhs0) / det
-        coefficients = (self.fixed + h[:, None, None] * self.moving + _COEFFICIENTS[:, 4, None] * (h[:, None] * v1)[:, None]
-                        + _COEFFICIENTS[:, 5, None] * (h2[:, None] * a1)[:, None])
-        return np.stack([v1, a1], axis=1), _horner(coefficients, (self.times[:self.last] - t0[:, None]) / h[:, None])
+        # the inverse of [[a, b], [c, d]] times det, and the right-hand sides, as arrays (k, 2, 2), (k, 2, 3)
+        adjugate = entries[:, self.adjugate_order].reshape(-1, 2, 2) * self.adjugate_signs
+        det = (entries[:, 0] * entries[:, 3] - entries[:, 1] * entries[:, 2])[:, None, None]
+        u1 = adjugate @ entries[:, 4:].reshape(-1, 2, 3) / det           # velocity, acceleration at knot 1
+        scales = np.empty((len(h), 2, 1))
+        scales[:, 0, 0] = h
+        scales[:, 1, 0] = h * h
+        coefficients = self.fixed + h[:, None, None] * self.moving + _COEFFICIENTS[:, 4:] @ (scales * u1)
+        return u1, _horner(coefficients, (self.times[:self.last] - t0[:, None]) / h[:, None])
 
     def samples(self, t0: float) -> np.ndarray:
         h0 = self.t1 - t0
@@ -273,10 +296,10 @@ class _MovingFirst:
 class _MovingLast:
     """:class:`_MovingFirst` in reversed time: the spline's last knot time moves."""
 
-    def __init__(self, knot_times, knot_points, start_velocity, end_velocity, times):
+    def __init__(self, knot_times, knot_points, start_velocity, end_velocity, times, setups=None):
         self.reversed = _MovingFirst(-np.asarray(knot_times, dtype=float)[::-1], np.asarray(knot_points)[::-1],
                                      -np.asarray(end_velocity, dtype=float), -np.asarray(start_velocity, dtype=float),
-                                     -times[::-1])
+                                     -times[::-1], setups)
 
         self.last = self.reversed.last                                # frames after the next-to-last knot
         self.base, self.response = self.reversed.base[::-1], self.reversed.response[::-1]
@@ -318,9 +341,13 @@ class EdgeFamily:
         Target relative to D0, m.
     times : numpy.ndarray, shape (n,)
         Frame times, s.
+    setups : dict, optional
+        Cache of the moving body spline's set-up, which depends on its knot times only (the same
+        ones recur whenever the fixed edge takes a value again), and of a fixed body's samples
+        (the same for both edges of one set of via points); shared by the families of a plan.
     """
 
-    def __init__(self, side, profile, other, via, instants, start_t, end_t, directions, goal, times):
+    def __init__(self, side, profile, other, via, instants, start_t, end_t, directions, goal, times, setups=None):
         onset, offset = profile
         self.side, self.times = side, times
         self.sub_on, self.sub_off = onset[0] == "submovement", offset[0] == "submovement"
@@ -359,14 +386,19 @@ class EdgeFamily:
             placeholder = list(body_t)
             if side == "onset":
                 placeholder[0] = instants[0] - 0.1
-                self.body = _MovingFirst(placeholder, np.vstack(body_p), v_start, v_end, times)
+                self.body = _MovingFirst(placeholder, np.vstack(body_p), v_start, v_end, times, setups)
             else:
                 placeholder[-1] = instants[-1] + 0.1
-                self.body = _MovingLast(placeholder, np.vstack(body_p), v_start, v_end, times)
+                self.body = _MovingLast(placeholder, np.vstack(body_p), v_start, v_end, times, setups)
         else:
             self.body = None
-            self.body_samples = minimum_jerk_samples(np.array(body_t, dtype=float), np.vstack(body_p), times,
-                                                     v_start, v_end)
+            body_t, body_p = np.array(body_t, dtype=float), np.vstack(body_p)
+            key = tuple(np.asarray(v, dtype=float).tobytes() for v in (body_t, body_p, v_start, v_end, times))
+            setups = {} if setups is None else setups
+            if key not in setups:              # the onset's and the offset's families of one set of via points
+                setups[key] = minimum_jerk_samples(body_t, body_p, times, v_start, v_end)
+                setups[key].flags.writeable = False
+            self.body_samples = setups[key]
 
     def _onset_samples(self, x):
         """(onset knot time, onset piece at the frames up to it)."""
@@ -482,22 +514,20 @@ class EdgeSpeeds:
                 begin, duration, t_start = family.instants[0] - x, x, family.instants[0]
                 h = t_start - begin
                 piece = _horner(self.piece_fixed + h[:, None, None] * self.piece_moving,
-                                np.clip((t - begin[:, None]) / duration[:, None], 0.0, 1.0))
+                                _unit((t - begin[:, None]) / duration[:, None]))
                 return None, piece                            # the window is the onset piece
             t_start = family.start_t + x
-            s = np.clip((t - (t_start - family.lead)[:, None]) / family.lead, 0.0, 1.0)
-            piece = _horner(np.broadcast_to(family.on_coefficients, (len(x), 6, 3)), s)
+            piece = _horner(family.on_coefficients, _unit((t - (t_start - family.lead)[:, None]) / family.lead))
             u1, head = family.body.head_many(t_start)
             return u1, np.where((t <= t_start[:, None])[..., None], piece, head)
         if family.sub_off:
             t_end = family.instants[-1]
             h = (t_end + x) - t_end
             piece = _horner(self.piece_fixed + h[:, None, None] * self.piece_moving,
-                            np.clip((t - t_end) / x[:, None], 0.0, 1.0))
+                            _unit((t - t_end) / x[:, None]))
             return None, piece
         t_end = family.end_t + x
-        s = np.clip((t - t_end[:, None]) / family.lag, 0.0, 1.0)
-        piece = _horner(np.broadcast_to(family.off_coefficients, (len(x), 6, 3)), s)
+        piece = _horner(family.off_coefficients, _unit((t - t_end[:, None]) / family.lag))
         u1, head = family.body.head_many(t_end)
         return u1, np.where((t >= t_end[:, None])[..., None], piece, head)
 

@@ -205,6 +205,24 @@ def test_batched_bisections_make_the_same_decisions_as_one_try_at_a_time():
                                            depth=depth, end_depth=end_depth) == expected
 
 
+def test_a_bisection_that_keeps_going_one_way_asks_its_remaining_rounds_as_one_batch():
+    """A wanted frame beyond either end of the bracket: a tree of 3 rounds, then the other 17 at once."""
+    from cpnet_lab.synthetic import bisection
+
+    rng = make_rng(9)
+    for increasing in (True, False):
+        one, _ = _stepped(rng, increasing)
+        for want in (-5, 60):
+            sizes = []
+
+            def batch(xs, thresholds):
+                sizes.append(len(xs))
+                return [[one(x, c) for x in xs] for c in thresholds]
+            expected = plan._solve_monotone(lambda x: one(x), want, 0.2, 0.8, increasing)
+            assert bisection.solve_monotone(batch, one, want, 0.2, 0.8, increasing) == expected
+            assert sizes == [7, 17]
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("code", ["010101011", "111101111", "010000000", "011111111", "101010100"])
 def test_fast_tries_plan_the_same_reach_as_exact_ones_on_more_codes(code, monkeypatch):
@@ -212,3 +230,34 @@ def test_fast_tries_plan_the_same_reach_as_exact_ones_on_more_codes(code, monkey
     fast = plan.plan_reach(code)
     monkeypatch.setattr(plan, "_FAST_TRIES", False)
     assert _plans_equal(fast, plan.plan_reach(code))
+
+
+@pytest.mark.parametrize("side", ["onset", "offset"])
+def test_edge_families_share_the_body_set_up_of_their_knot_times(side):
+    """A brisk family whose fixed edge takes a value again reuses the body's set-up: same paths and speeds."""
+    times, start_t, end_t, instants, goal, directions, via_r = _geometry()
+    profile, d0 = PROFILES["brisk"], rest_wrist()
+    moving, other = RANGES[("brisk", side)]
+    operator, reach, setups = edges.speed_operator(times, 7), float(sum(_arm_lengths())), {}
+    xs = np.linspace(moving[0], moving[-1], 9)
+    for radii in (via_r, via_r * 1.02, via_r + 0.01):
+        arguments = (side, profile, other, directions * radii[:, None], instants, start_t, end_t, directions, goal,
+                     times)
+        shared, alone = edges.EdgeFamily(*arguments, setups), edges.EdgeFamily(*arguments)
+        assert len(setups) == 1
+        for x in xs:
+            assert shared.path(x) == pytest.approx(alone.path(x), abs=1e-13)
+        assert edges.EdgeSpeeds(shared, operator, d0, reach).speeds(xs) == pytest.approx(
+            edges.EdgeSpeeds(alone, operator, d0, reach).speeds(xs), abs=1e-13)
+
+
+def test_the_onset_and_offset_families_of_one_set_of_via_points_share_a_fixed_body():
+    times, start_t, end_t, instants, goal, directions, via_r = _geometry()
+    profile, setups, via = PROFILES["submovement"], {}, directions * via_r[:, None]
+    for side in ("onset", "offset"):
+        moving, other = RANGES[("submovement", side)]
+        arguments = (side, profile, other, via, instants, start_t, end_t, directions, goal, times)
+        shared, alone = edges.EdgeFamily(*arguments, setups), edges.EdgeFamily(*arguments)
+        assert len(setups) == 1
+        for x in moving:
+            assert np.array_equal(shared.path(x), alone.path(x))
